@@ -1,0 +1,171 @@
+"""The Pinocchio boundary: every ``pinocchio`` call of the simulation lives here.
+
+:class:`Body` owns a constant ``Model`` built from the generated URDF and its scratch ``Data``;
+the rest of the package sees plain numpy arrays of the planar quantities (x, y) and of the three
+joint coordinates (ankle, knee, hip). One ``Body`` per simulated model (model-V, model-A), since
+each call leaves its results in the body's own ``Data``.
+
+Two helper models make force Jacobians exact and cheap (DESIGN.md §3):
+
+- the COM PD force distributed by mass (eq 44) is ``J_com(q)ᵀ F``, which equals minus the
+  generalized gravity of a copy of the chain whose gravity is ``F / M``; its q-derivative is
+  therefore ``computeGeneralizedGravityDerivatives`` of that copy;
+- the seat pushes at the hip joint centre: a copy of the chain whose only mass is 1 kg at the hip
+  joint has its COM at that point, so the same two calls give the point, its Jacobian and
+  the derivatives of ``Jᵀ F`` and of the point's velocity.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from .params import BodyParameters
+from .urdf import urdf_xml
+
+_ZERO3 = np.zeros(3)
+
+
+class _PointModel:
+    """A chain copy whose mass distribution makes its COM the point of interest."""
+
+    def __init__(self, model: pin.Model, total_mass: float):
+        self.model = model
+        self.data = model.createData()
+        self.total_mass = total_mass  # divides F to make the "gravity" of the copy
+
+    def set_force(self, fx: float, fy: float) -> None:
+        self.model.gravity = pin.Motion(np.array([fx / self.total_mass, fy / self.total_mass, 0.0]), _ZERO3)
+
+    def generalized_force_dq(self, q: np.ndarray, fx: float, fy: float) -> np.ndarray:
+        """∂(Jᵀ F)/∂q for a constant world force F = (fx, fy)."""
+        self.set_force(fx, fy)
+        return -pin.computeGeneralizedGravityDerivatives(self.model, self.data, q)
+
+    def velocity_dq(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """∂(J(q) v)/∂q of the point's (x, y) velocity, 2×3."""
+        pin.centerOfMass(self.model, self.data, q, v)
+        return pin.getCenterOfMassVelocityDerivatives(self.model, self.data)[:2]
+
+    def position_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        J = pin.jacobianCenterOfMass(self.model, self.data, q)
+        return self.data.com[0][:2].copy(), J[:2].copy()
+
+
+class Body:
+    """One instance of the sagittal chain (foot fixed at GTC; ankle, knee, hip revolute)."""
+
+    def __init__(self, params: BodyParameters | None = None):
+        self.params = params or BodyParameters()
+        xml = urdf_xml(self.params)
+        self.model = pin.buildModelFromXML(xml)
+        self.model.gravity = pin.Motion(np.array([0.0, -self.params.gravity, 0.0]), _ZERO3)
+        self.data = self.model.createData()
+        if (self.model.nq, self.model.nv) != (3, 3):
+            raise RuntimeError(f"expected nq = nv = 3, got {self.model.nq}, {self.model.nv}")
+
+        foot = self.params.link("foot")
+        self.foot_mass = foot.mass
+        self.foot_com = np.array([foot.com_x, 0.0])  # the foot frame is the world frame
+        self.moving_mass = sum(link.mass for link in self.params.links[1:])
+        self.total_mass = self.params.total_mass
+        self._moving_share = self.moving_mass / self.total_mass
+        self.ankle_position = np.array([foot.length, 0.0])
+
+        # J_comᵀ F = -g(q) of a copy whose gravity is F/M (eq 44); M is the four-link mass.
+        self._pd = _PointModel(pin.buildModelFromXML(xml), self.total_mass)
+        # A copy whose only mass is 1 kg at the hip joint origin: its COM is the hip joint centre.
+        hip_model = pin.buildModelFromXML(xml)
+        for i in range(hip_model.njoints):
+            hip_model.inertias[i] = pin.Inertia(0.0, np.zeros(3), np.zeros((3, 3)))
+        hip_model.inertias[hip_model.getJointId("hip")] = pin.Inertia(1.0, np.zeros(3), np.zeros((3, 3)))
+        self._hip = _PointModel(hip_model, 1.0)
+
+        self.lower = self.model.lowerPositionLimit.copy()
+        self.upper = self.model.upperPositionLimit.copy()
+
+    # ---- whole-body centre of mass (all four links, eq 36) ----
+    def com(self, q: np.ndarray) -> np.ndarray:
+        c3 = pin.centerOfMass(self.model, self.data, q)[:2]
+        return self._moving_share * c3 + (self.foot_mass / self.total_mass) * self.foot_com
+
+    def com_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Four-link COM (x, y) and its 2×3 Jacobian."""
+        J = pin.jacobianCenterOfMass(self.model, self.data, q)
+        c = self._moving_share * self.data.com[0][:2] + (self.foot_mass / self.total_mass) * self.foot_com
+        return c, self._moving_share * J[:2]
+
+    def com_force_dq(self, q: np.ndarray, force: np.ndarray) -> np.ndarray:
+        """∂(J_comᵀ F)/∂q for a constant world force F (x, y) shared by mass (eq 44)."""
+        return self._pd.generalized_force_dq(q, force[0], force[1])
+
+    def com_velocity_dq(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """∂(J_com(q) v)/∂q, 2×3."""
+        pin.centerOfMass(self.model, self.data, q, v)
+        return self._moving_share * pin.getCenterOfMassVelocityDerivatives(self.model, self.data)[:2]
+
+    # ---- hip joint centre (seat contact point) ----
+    def hip_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Hip joint centre (x, y) and its 2×3 Jacobian."""
+        return self._hip.position_jacobian(q)
+
+    def hip_force_dq(self, q: np.ndarray, force: np.ndarray) -> np.ndarray:
+        return self._hip.generalized_force_dq(q, force[0], force[1])
+
+    def hip_velocity_dq(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        return self._hip.velocity_dq(q, v)
+
+    # ---- dynamics ----
+    def aba(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        return pin.aba(self.model, self.data, q, v, tau)
+
+    def aba_derivatives(self, q, v, tau) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(∂q̈/∂q, ∂q̈/∂v, M⁻¹) at fixed τ."""
+        return pin.computeABADerivatives(self.model, self.data, q, v, tau)
+
+    def rnea(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
+        return pin.rnea(self.model, self.data, q, v, a).copy()
+
+    def gravity_torque(self, q: np.ndarray) -> np.ndarray:
+        """Generalized gravity g(q): the joint torques that hold q statically, N m."""
+        return pin.computeGeneralizedGravity(self.model, self.data, q).copy()
+
+    def mass_matrix(self, q: np.ndarray) -> np.ndarray:
+        M = pin.crba(self.model, self.data, q)
+        return np.triu(M) + np.triu(M, 1).T
+
+    def energy(self, q: np.ndarray, v: np.ndarray) -> float:
+        """Kinetic plus gravitational potential energy, J (foot excluded: it does not move)."""
+        return float(pin.computeKineticEnergy(self.model, self.data, q, v)
+                     + pin.computePotentialEnergy(self.model, self.data, q))
+
+    def joint_points(self, q: np.ndarray) -> np.ndarray:
+        """(x, y) of ankle, knee, hip and head (HAT tip), 4×2, m."""
+        pin.forwardKinematics(self.model, self.data, q)
+        pts = [self.data.oMi[self.model.getJointId(j)].translation[:2].copy() for j in ("ankle", "knee", "hip")]
+        hat = self.data.oMi[self.model.getJointId("hip")]
+        pts.append((hat.act(np.array([self.params.link("hat").length, 0.0, 0.0])))[:2])
+        return np.array(pts)
+
+    def ground_reaction(self, q, v, a, seat_force: float) -> tuple[np.ndarray, float]:
+        """Ground reaction on the foot (Fx, Fy) in N and its moment about GTC (z) in N m.
+
+        From the foot's balance: the static foot carries what the ankle transmits to the shank
+        (RNEA's joint force, gravity and the seat's push on the hip included) plus its weight.
+        """
+        model, data = self.model, self.data
+        fext = pin.StdVec_Force()
+        for _ in range(model.njoints):
+            fext.append(pin.Force.Zero())
+        if seat_force:
+            pin.forwardKinematics(model, data, q)
+            hip = model.getJointId("hip")
+            p = data.oMi[hip].translation
+            f = np.array([0.0, seat_force, 0.0])
+            fext[hip] = data.oMi[hip].actInv(pin.Force(f, np.cross(p, f)))
+        pin.rnea(model, data, q, v, a, fext)
+        ankle = model.getJointId("ankle")
+        f_world = data.oMi[ankle].act(data.f[ankle])
+        weight = self.foot_mass * self.params.gravity
+        force = f_world.linear[:2] + np.array([0.0, weight])
+        moment = f_world.angular[2] + weight * self.foot_com[0]
+        return force, float(moment)

@@ -1,0 +1,69 @@
+"""Nonlinear cushion of the conditional rotational coupling at the joint limits (eq 17-20).
+
+Outside ``[min, max]`` the deformation is θ_d = θ − θ_max (or θ − θ_min) and, with
+r = |θ_d| / θ_d,max and f(r) = r² / (1 − r²),
+
+    τ = −C2 f(r) sign(θ_d) − R2 f(r) ω    while moving into the limit (θ_d ω ≥ 0),
+    τ = −C2 f(r) sign(θ_d)               while the cushion recovers (θ_d ω < 0),
+
+eq 17-20 (Table 4: C2 = 5 N m, R2 = 20 N m s/rad). f goes to infinity at r = 1; past
+``tangent_from`` (0.95) it is continued by its tangent so the torque and its Jacobian stay finite
+and C¹, and the solve is stopped by a terminal event at r = 1 (DESIGN.md §3).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..params import CushionParameters, JointLimits
+
+
+class DeformationLimitError(RuntimeError):
+    """A cushion reached its maximum permissible deformation (Table 5)."""
+
+
+class Cushion:
+    """The C2/R2 cushions of the three joints of one model, vectorised over (ankle, knee, hip)."""
+
+    def __init__(self, limits: JointLimits, params: CushionParameters):
+        self.lower = np.radians(limits.min_deg)
+        self.upper = np.radians(limits.max_deg)
+        self.max_deformation = np.radians(limits.max_deformation_deg)
+        self.stiffness = params.stiffness
+        self.damping = params.damping
+        r0 = params.tangent_from
+        self._r0 = r0
+        self._f0 = r0 * r0 / (1.0 - r0 * r0)
+        self._df0 = 2.0 * r0 / (1.0 - r0 * r0) ** 2
+
+    def deformation(self, theta: np.ndarray) -> np.ndarray:
+        """Signed deformation θ_d beyond the limits (0 inside), rad."""
+        return theta - np.clip(theta, self.lower, self.upper)
+
+    def fraction(self, theta: np.ndarray) -> np.ndarray:
+        """|θ_d| as a fraction of the maximum permissible deformation."""
+        return np.abs(self.deformation(theta)) / self.max_deformation
+
+    def shape(self, r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """f(r) = r²/(1 − r²) (eq 19-20) continued by its tangent past ``tangent_from``; and f'(r)."""
+        inner = np.minimum(r, self._r0)
+        f = inner * inner / (1.0 - inner * inner)
+        df = 2.0 * inner / (1.0 - inner * inner) ** 2
+        past = r > self._r0
+        if past.any():
+            f = np.where(past, self._f0 + self._df0 * (r - self._r0), f)
+            df = np.where(past, self._df0, df)
+        return f, df
+
+    def torque(self, theta: np.ndarray, omega: np.ndarray) -> np.ndarray:
+        return self.torque_and_partials(theta, omega)[0]
+
+    def torque_and_partials(self, theta: np.ndarray, omega: np.ndarray):
+        """Cushion torque (N m) and its diagonal partials ∂τ/∂θ (N m/rad), ∂τ/∂ω (N m s/rad)."""
+        d = self.deformation(theta)
+        sign = np.sign(d)
+        f, df = self.shape(np.abs(d) / self.max_deformation)
+        into = (d * omega >= 0.0) * self.damping  # R2 acts only while moving into the limit
+        tau = -self.stiffness * f * sign - into * f * omega
+        dtau_dtheta = -(self.stiffness + into * omega * sign) * df / self.max_deformation
+        dtau_domega = -into * f
+        return tau, dtau_dtheta, dtau_domega

@@ -1,0 +1,111 @@
+"""Model-V (the CNS's virtual body) and model-A (the actual body) as components.
+
+Each component has a unique ``name``, its ``state_labels`` and a derivative of
+(t, its own state, its inputs); it never knows where it sits in the global state vector
+(that is :mod:`sts_pin.system`'s job). Rigid mode: the joints are ideal revolutes, so the
+translational couplings of Table 3 are not needed (they belong to the compliant mode).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .body import Body
+from .control.cns_pd import ComPD
+from .elements.cushion import Cushion
+from .elements.seat import Seat
+from .params import JOINTS, ModelAParameters, ModelVParameters
+
+_STATE_LABELS = tuple(f"q[{j}]" for j in JOINTS) + tuple(f"v[{j}]" for j in JOINTS)
+
+
+class ModelV:
+    """Virtual body: gravity, the COM PD (eq 44-45), learned damping R3 (eq 16) and the model-V
+    cushions (eq 17-20, Table 5). Inputs: COMB position and velocity. Outputs: θ_V, ω_V."""
+
+    name = "model_v"
+    state_labels = _STATE_LABELS
+
+    def __init__(self, body: Body, params: ModelVParameters):
+        self.body = body
+        self.params = params
+        self.pd = ComPD(params)
+        self.learned_damping = np.array(params.learned_damping, dtype=float)
+        self.cushion = Cushion(params.limits, params.cushion)
+
+    def torque(self, q, v, comb, comb_vel):
+        """Joint torques (N m) acting on model-V, and the PD force T_d (N)."""
+        com, J = self.body.com_jacobian(q)
+        force = self.pd.force(comb, comb_vel, com, J @ v)
+        tau = J.T @ force - self.learned_damping * v + self.cushion.torque(q, v)
+        return tau, force
+
+    def acceleration(self, q, v, comb, comb_vel) -> np.ndarray:
+        tau, _ = self.torque(q, v, comb, comb_vel)
+        return self.body.aba(q, v, tau)
+
+    def acceleration_partials(self, q, v, comb, comb_vel):
+        """(∂q̈/∂q, ∂q̈/∂v) of model-V."""
+        body = self.body
+        com, J = body.com_jacobian(q)
+        force = self.pd.force(comb, comb_vel, com, J @ v)
+        cushion, dc_dq, dc_dv = self.cushion.torque_and_partials(q, v)
+        tau = J.T @ force - self.learned_damping * v + cushion
+        kp, kd = self.pd.stiffness, self.pd.damping
+        dforce_dq = -kp * J - kd * body.com_velocity_dq(q, v)
+        dtau_dq = body.com_force_dq(q, force) + J.T @ dforce_dq + np.diag(dc_dq)
+        dtau_dv = -kd * (J.T @ J) + np.diag(dc_dv - self.learned_damping)
+        da_dq, da_dv, minv = body.aba_derivatives(q, v, tau)
+        return da_dq + minv @ dtau_dq, da_dv + minv @ dtau_dv
+
+
+class ModelA:
+    """Actual body: the PID torque τ_CR (input), physiological damping (§6.1), the model-A
+    cushions (eq 29-31, Table 5) and the seat under the hip joint centre. Outputs: θ_A, ω_A, the
+    net joint torque (eq 29-31) and the seat force."""
+
+    name = "model_a"
+    state_labels = _STATE_LABELS
+
+    def __init__(self, body: Body, params: ModelAParameters, seat: Seat | None):
+        self.body = body
+        self.params = params
+        self.damping = np.array(params.physiological_damping, dtype=float)
+        self.cushion = Cushion(params.limits, params.cushion)
+        self.seat = seat
+
+    def net_torque(self, q, v, tau_pid) -> np.ndarray:
+        """Net joint torque (eq 29-31): τ_CR − R_phys ω_A + cushion, N m."""
+        return tau_pid - self.damping * v + self.cushion.torque(q, v)
+
+    def seat_force(self, q, v):
+        """Vertical seat force (N), its partials (∂F/∂y, ∂F/∂ẏ) and the hip's (x, y) Jacobian."""
+        if self.seat is None:
+            return 0.0, 0.0, 0.0, None
+        point, J = self.body.hip_jacobian(q)
+        force, df_dy, df_dvy = self.seat.force(point[1], J[1] @ v)
+        return force, df_dy, df_dvy, J
+
+    def acceleration(self, q, v, tau_pid) -> np.ndarray:
+        tau = self.net_torque(q, v, tau_pid)
+        force, _, _, J = self.seat_force(q, v)
+        if force:
+            tau = tau + J[1] * force
+        return self.body.aba(q, v, tau)
+
+    def acceleration_partials(self, q, v, tau_pid):
+        """(∂q̈/∂q, ∂q̈/∂v, ∂q̈/∂τ_CR = M⁻¹) of model-A."""
+        body = self.body
+        cushion, dc_dq, dc_dv = self.cushion.torque_and_partials(q, v)
+        tau = tau_pid - self.damping * v + cushion
+        dtau_dq = np.diag(dc_dq)
+        dtau_dv = np.diag(dc_dv - self.damping)
+        force, df_dy, df_dvy, J = self.seat_force(q, v)
+        if force:
+            jy = J[1]
+            tau = tau + jy * force
+            dvy_dq = body.hip_velocity_dq(q, v)[1]
+            dtau_dq = dtau_dq + body.hip_force_dq(q, np.array([0.0, force])) \
+                + np.outer(jy, df_dy * jy + df_dvy * dvy_dq)
+            dtau_dv = dtau_dv + df_dvy * np.outer(jy, jy)
+        da_dq, da_dv, minv = body.aba_derivatives(q, v, tau)
+        return da_dq + minv @ dtau_dq, da_dv + minv @ dtau_dv, minv

@@ -1,0 +1,98 @@
+"""Inverse kinematics of the whole-body COM: the seated posture and COMB reachability.
+
+Three joints place a two-dimensional COM, so every COM target has a one-parameter family of
+postures. The seated start takes the member with a given ankle angle (DESIGN.md §3; default 90°,
+shank vertical) and reports the family's range within the model-V limits.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from .body import Body
+from .params import ParameterError
+
+_SEATED_GUESS = np.radians([-90.0, 100.0])  # knee, hip
+
+
+class UnreachableError(ParameterError):
+    """A COMB sample that no posture within the limits can reach."""
+
+
+@dataclass(frozen=True)
+class PostureSolution:
+    q: np.ndarray
+    """Joint angles (ankle, knee, hip), rad."""
+    residual: float
+    """|COM(q) − target|, m."""
+
+
+def com_ik_fixed_ankle(body: Body, target: np.ndarray, ankle: float, lower: np.ndarray,
+                       upper: np.ndarray, guess: np.ndarray | None = None) -> PostureSolution:
+    """Knee and hip that put the four-link COM on ``target`` with the ankle held at ``ankle``."""
+    def residual(kh):
+        return body.com(np.array([ankle, kh[0], kh[1]])) - target
+
+    def jac(kh):
+        return body.com_jacobian(np.array([ankle, kh[0], kh[1]]))[1][:, 1:]
+
+    x0 = np.clip(_SEATED_GUESS if guess is None else guess, lower[1:] + 1e-9, upper[1:] - 1e-9)
+    sol = least_squares(residual, x0, jac=jac, bounds=(lower[1:], upper[1:]), xtol=1e-14,
+                        ftol=1e-14, gtol=1e-14)
+    q = np.array([ankle, sol.x[0], sol.x[1]])
+    return PostureSolution(q, float(np.linalg.norm(residual(sol.x))))
+
+
+def posture_family(body: Body, target: np.ndarray, lower: np.ndarray, upper: np.ndarray,
+                   start: PostureSolution, tol: float = 1e-7) -> tuple[np.ndarray, np.ndarray]:
+    """Postures at both ends of the family that reaches ``target`` within the limits.
+
+    Bisects the ankle angle from the chosen solution towards each ankle limit; returns the two
+    end postures (rad), lowest ankle first.
+    """
+    ends = []
+    for bound in (lower[0], upper[0]):
+        good, bad, guess = start.q[0], bound, start.q[1:]
+        trial = com_ik_fixed_ankle(body, target, bound, lower, upper, guess)
+        if trial.residual < tol:
+            ends.append(trial.q)
+            continue
+        best = start.q
+        for _ in range(30):
+            mid = 0.5 * (good + bad)
+            trial = com_ik_fixed_ankle(body, target, mid, lower, upper, guess)
+            if trial.residual < tol:
+                good, guess, best = mid, trial.q[1:], trial.q
+            else:
+                bad = mid
+        ends.append(best)
+    return ends[0], ends[1]
+
+
+def check_reachable(body: Body, times: np.ndarray, targets: np.ndarray, lower: np.ndarray,
+                    upper: np.ndarray, q_start: np.ndarray, tol: float = 1e-4) -> None:
+    """Raise :class:`UnreachableError` at the first target no posture within bounds reaches.
+
+    Projected Gauss-Newton, warm-started from the previous sample; bounded least squares when it
+    stalls.
+    """
+    q = np.clip(q_start, lower, upper)
+    for t, target in zip(times, targets):
+        for _ in range(20):
+            com, J = body.com_jacobian(q)
+            r = target - com
+            if r @ r < 1e-16:
+                break
+            q = np.clip(q + J.T @ np.linalg.solve(J @ J.T, r), lower, upper)
+        err = float(np.linalg.norm(target - body.com(q)))
+        if err > 1e-8:
+            sol = least_squares(lambda qq: body.com(qq) - target, np.clip(q, lower + 1e-9, upper - 1e-9),
+                                jac=lambda qq: body.com_jacobian(qq)[1], bounds=(lower, upper))
+            q = sol.x
+            err = float(np.linalg.norm(body.com(q) - target))
+        if err > tol:
+            raise UnreachableError(
+                f"trajectory: COMB ({target[0]:.4f}, {target[1]:.4f}) m at t = {t:.3f} s is unreachable "
+                f"within the model-V limits plus their maximum deformations (closest COM {err * 1e3:.1f} mm away)")

@@ -1,0 +1,71 @@
+"""The output tables of a run, as written to and read from an output folder.
+
+Both :class:`sts_pin.results.Result` (``result.tables()``) and an output folder
+(:func:`load_tables`) give the same :class:`Tables`, so plots and the viewer work on either.
+Column names and units are those of the CSV files (thesis convention, DESIGN.md §1):
+
+- ``joint_angles.csv``: ``time`` (s), ``ankle_V, knee_V, hip_V, ankle_A, knee_A, hip_A`` (deg),
+  ``ankle_V_vel`` … ``hip_A_vel`` (deg/s).
+- ``joint_torques.csv``: ``time``, ``ankle_pid, knee_pid, hip_pid, ankle_net, knee_net, hip_net``
+  (N m), ``ankle_pid_power`` … ``hip_net_power`` (W; eq 33-34).
+- ``com.csv``: ``time, comb_x, comb_y, com_v_x, com_v_y, com_a_x, com_a_y`` (m),
+  ``com_a_vx, com_a_vy`` (m/s), ``seat_fy, grf_x, grf_y`` (N), ``cop_x`` (m; NaN while the foot
+  is unloaded).
+- ``summary.json``: events, peaks, solver statistics and every parameter used.
+"""
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+JOINTS = ("ankle", "knee", "hip")
+ANGLE_COLUMNS = (["time"] + [f"{j}_V" for j in JOINTS] + [f"{j}_A" for j in JOINTS]
+                 + [f"{j}_V_vel" for j in JOINTS] + [f"{j}_A_vel" for j in JOINTS])
+TORQUE_COLUMNS = (["time"] + [f"{j}_pid" for j in JOINTS] + [f"{j}_net" for j in JOINTS]
+                  + [f"{j}_pid_power" for j in JOINTS] + [f"{j}_net_power" for j in JOINTS])
+COM_COLUMNS = ["time", "comb_x", "comb_y", "com_v_x", "com_v_y", "com_a_x", "com_a_y",
+               "com_a_vx", "com_a_vy", "seat_fy", "grf_x", "grf_y", "cop_x"]
+FILES = {"angles": ("joint_angles.csv", ANGLE_COLUMNS),
+         "torques": ("joint_torques.csv", TORQUE_COLUMNS),
+         "com": ("com.csv", COM_COLUMNS)}
+
+
+@dataclass(frozen=True)
+class Tables:
+    """Named columns of a run: ``tables.angles["knee_A"]`` is an array over ``tables.time``."""
+
+    angles: dict[str, np.ndarray]
+    torques: dict[str, np.ndarray]
+    com: dict[str, np.ndarray]
+    summary: dict
+
+    @property
+    def time(self) -> np.ndarray:
+        return self.angles["time"]
+
+
+def write_csv(path: Path, columns: list[str], table: dict[str, np.ndarray]) -> None:
+    data = np.column_stack([np.asarray(table[c], dtype=float) for c in columns])
+    np.savetxt(path, data, delimiter=",", header=",".join(columns), comments="", fmt="%.10g")
+
+
+def read_csv(path: Path, columns: list[str]) -> dict[str, np.ndarray]:
+    with open(path) as f:
+        header = f.readline().strip().split(",")
+    if header != list(columns):
+        raise ValueError(f"{path}: expected columns {','.join(columns)}, found {','.join(header)}")
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    return {c: data[:, i].copy() for i, c in enumerate(columns)}
+
+
+def load_tables(directory: str | Path) -> Tables:
+    """Read the output folder of ``sts-pin simulate --out DIR``."""
+    directory = Path(directory)
+    if not (directory / "summary.json").is_file():
+        raise FileNotFoundError(f"{directory}: not an sts-pin output folder (no summary.json)")
+    parts = {key: read_csv(directory / name, cols) for key, (name, cols) in FILES.items()}
+    summary = json.loads((directory / "summary.json").read_text())
+    return Tables(summary=summary, **parts)

@@ -1,0 +1,104 @@
+"""Desired trajectory of the body's centre of mass, COMB (thesis §4.6, §6.1).
+
+Soni & Vaz's piecewise polynomials are not published in the thesis, so the default is a smooth
+piecewise quintic (DESIGN.md §3): each axis moves rest-to-rest, with the minimum-jerk quintic
+s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ (C², zero velocity and acceleration at both knots), between knots that
+are all parameters (:class:`~sts_pin.params.TrajectoryParameters`). A user CSV of ``time,x,y``
+is interpolated by a C² quintic spline instead, whose derivative gives the COMB velocity that
+eq 45 needs; outside the file's time range COMB holds its first/last value.
+"""
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+from scipy.interpolate import make_interp_spline
+
+from .params import ParameterError, TrajectoryParameters
+
+
+class TrajectoryError(ParameterError):
+    """Unreadable, malformed or non-monotonic COMB trajectory."""
+
+
+class QuinticTrajectory:
+    """Rest-to-rest minimum-jerk quintic per axis (default COMB)."""
+
+    def __init__(self, params: TrajectoryParameters | None = None):
+        p = params or TrajectoryParameters()
+        self.params = p
+        self._axes = []
+        for axis, window in ((0, p.x_window), (1, p.y_window)):
+            t0 = p.start_time + window[0] * p.duration
+            t1 = p.start_time + window[1] * p.duration
+            self._axes.append((t0, t1 - t0, p.start[axis], p.end[axis] - p.start[axis]))
+        self.t_start = p.start_time
+        self.t_end = p.start_time + p.duration
+
+    def __call__(self, t: float) -> tuple[float, float, float, float]:
+        """(x, y, ẋ, ẏ) at time t (s; m, m/s). Scalar fast path for the right-hand side."""
+        out = [0.0, 0.0, 0.0, 0.0]
+        for axis, (t0, span, a, delta) in enumerate(self._axes):
+            tau = (t - t0) / span
+            if tau <= 0.0:
+                out[axis] = a
+            elif tau >= 1.0:
+                out[axis] = a + delta
+            else:
+                t2 = tau * tau
+                out[axis] = a + delta * t2 * tau * (10.0 - 15.0 * tau + 6.0 * t2)
+                out[axis + 2] = delta * 30.0 * t2 * (1.0 - tau) ** 2 / span
+        return out[0], out[1], out[2], out[3]
+
+    def sample(self, t: np.ndarray) -> np.ndarray:
+        """(x, y, ẋ, ẏ) at each time, N×4."""
+        return np.array([self(float(ti)) for ti in np.atleast_1d(t)])
+
+
+class CsvTrajectory:
+    """COMB read from a ``time,x,y`` CSV (s, m), interpolated by a C² quintic spline."""
+
+    def __init__(self, path: str | Path):
+        self.path = str(path)
+        try:
+            with open(path, newline="") as f:
+                rows = [r for r in csv.reader(f) if r and not r[0].lstrip().startswith("#")]
+        except OSError as exc:
+            raise TrajectoryError(f"trajectory CSV {path}: cannot be read ({exc.strerror})") from None
+        if rows and [c.strip().lower() for c in rows[0]] == ["time", "x", "y"]:
+            rows = rows[1:]
+        try:
+            data = np.array([[float(c) for c in r] for r in rows], dtype=float)
+        except ValueError:
+            raise TrajectoryError(
+                f"trajectory CSV {path}: every row must be three numbers time,x,y (s, m)") from None
+        if data.ndim != 2 or data.shape[1] != 3:
+            raise TrajectoryError(f"trajectory CSV {path}: needs three columns time,x,y (s, m)")
+        if len(data) < 6:
+            raise TrajectoryError(f"trajectory CSV {path}: needs at least 6 rows, got {len(data)}")
+        if not np.all(np.isfinite(data)):
+            raise TrajectoryError(f"trajectory CSV {path}: contains non-finite values")
+        t = data[:, 0]
+        if np.any(np.diff(t) <= 0):
+            bad = int(np.argmax(np.diff(t) <= 0)) + 2
+            raise TrajectoryError(
+                f"trajectory CSV {path}: time must increase strictly (row {bad} does not)")
+        self._spline = make_interp_spline(t, data[:, 1:], k=5)
+        self._dspline = self._spline.derivative()
+        self.t_start, self.t_end = float(t[0]), float(t[-1])
+
+    def __call__(self, t: float) -> tuple[float, float, float, float]:
+        if t <= self.t_start or t >= self.t_end:
+            p = self._spline(min(max(t, self.t_start), self.t_end))
+            return float(p[0]), float(p[1]), 0.0, 0.0
+        p = self._spline(t)
+        v = self._dspline(t)
+        return float(p[0]), float(p[1]), float(v[0]), float(v[1])
+
+    def sample(self, t: np.ndarray) -> np.ndarray:
+        return np.array([self(float(ti)) for ti in np.atleast_1d(t)])
+
+
+def make_trajectory(params: TrajectoryParameters, csv_path: str | None = None):
+    return CsvTrajectory(csv_path) if csv_path else QuinticTrajectory(params)

@@ -1,0 +1,99 @@
+"""Pictures of a run: matplotlib figures (thesis Figures 15-18) and a meshcat browser animation.
+
+``import sts_pin.viz`` is cheap: matplotlib, meshcat and Pinocchio are imported only when a
+function that needs them is called.
+
+- :func:`plot_all` writes PNG and SVG figures into a folder (``sts-pin plot DIR``).
+- :func:`animate` plays the motion in meshcat, or writes a self-contained static HTML file
+  (``sts-pin animate DIR [--html FILE]``).
+
+Both take a :class:`~sts_pin.tables.Tables`, an object with a ``.tables()`` method (a
+:class:`~sts_pin.results.Result`), or the path of an output folder of ``sts-pin simulate``.
+Conventions (DESIGN.md §1): world x posterior, y up, the person faces −x; joint angles in the
+thesis's relative D-H convention (ankle 90° = shank vertical, knee 0° straight and negative when
+flexed, hip positive = trunk flexed forward).
+"""
+from __future__ import annotations
+
+from os import PathLike
+from typing import Any
+
+import numpy as np
+
+from ..tables import Tables
+
+__all__ = ["animate", "plot_all", "joint_positions", "link_lengths"]
+
+
+def _as_tables(source: Any) -> Tables:
+    """A :class:`Tables` from a ``Tables``, an object with ``.tables()`` or an output folder path."""
+    if isinstance(source, Tables):
+        return source
+    if hasattr(source, "tables") and callable(source.tables):
+        tables = source.tables()
+        if not isinstance(tables, Tables):
+            raise TypeError(f"{type(source).__name__}.tables() returned {type(tables).__name__}, "
+                            "expected sts_pin.tables.Tables")
+        return tables
+    if isinstance(source, (str, PathLike)):
+        from ..tables import load_tables
+        return load_tables(source)
+    raise TypeError(f"expected Tables, a Result (with .tables()) or an output folder, "
+                    f"got {type(source).__name__}")
+
+
+def _summary_get(summary: dict, *keys: str, default: Any = None) -> Any:
+    """``summary[k0][k1]...`` or ``default`` when a key is missing or the value is null."""
+    node: Any = summary
+    for key in keys:
+        if not isinstance(node, dict) or node.get(key) is None:
+            return default
+        node = node[key]
+    return node
+
+
+def link_lengths(body=None) -> dict[str, float]:
+    """Length of each link, m (thesis Table 1 unless ``body`` is given)."""
+    from ..params import BodyParameters
+    body = body or BodyParameters()
+    return {link.name: float(link.length) for link in body.links}
+
+
+def joint_positions(tables: Tables, model: str = "A", body=None) -> dict[str, np.ndarray]:
+    """Sagittal positions (N × 2 arrays of world x, y in m) of the chain's points over time.
+
+    Keys: ``toe`` (GTC, x = 0), ``ankle``, ``knee``, ``hip``, ``head`` (the HAT's far end) and
+    ``heel`` (from ``summary["foot"]["heel_x_m"]``, default 0.16 m). ``model`` is ``"A"`` or
+    ``"V"``. Planar forward kinematics of the relative D-H angles: the shank's absolute angle is
+    θ_ankle, the thigh's θ_ankle + θ_knee, the HAT's θ_ankle + θ_knee + θ_hip (tests check it
+    against Pinocchio's).
+    """
+    lengths = link_lengths(body)
+    n = len(tables.time)
+    a = np.radians(tables.angles[f"ankle_{model}"])
+    k = np.radians(tables.angles[f"knee_{model}"])
+    h = np.radians(tables.angles[f"hip_{model}"])
+    toe = np.zeros((n, 2))
+    ankle = np.column_stack([np.full(n, lengths["foot"]), np.zeros(n)])
+    pts = {"toe": toe, "ankle": ankle}
+    prev = ankle
+    for name, link, phi in (("knee", "shank", a), ("hip", "thigh", a + k), ("head", "hat", a + k + h)):
+        prev = prev + lengths[link] * np.column_stack([np.cos(phi), np.sin(phi)])
+        pts[name] = prev
+    heel_x = float(_summary_get(tables.summary, "foot", "heel_x_m", default=0.16))
+    pts["heel"] = np.column_stack([np.full(n, heel_x), np.zeros(n)])
+    return pts
+
+
+def plot_all(source: Any, out_dir: str | PathLike | None = None, **kwargs) -> list:
+    """Write every figure as PNG and SVG; see :func:`sts_pin.viz.plots.plot_all`."""
+    from .plots import plot_all as _plot_all
+    return _plot_all(source, out_dir, **kwargs)
+
+
+def animate(source: Any, html: str | PathLike | None = None, **kwargs):
+    """Play the motion in meshcat or write a static HTML file; see
+    :func:`sts_pin.viz.meshcat_viz.animate`."""
+    from .meshcat_viz import animate as _animate
+    return _animate(source, html=html, **kwargs)
+

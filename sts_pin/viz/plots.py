@@ -1,0 +1,338 @@
+"""Matplotlib figures of a run, after the thesis's Figures 15-18 (``sts-pin plot DIR``).
+
+Figures are built on :class:`matplotlib.figure.Figure` directly (no pyplot, so no global state and
+no GUI backend: rendering is Agg for PNG and the SVG backend for SVG). Every figure is written as
+``<name>.png`` and ``<name>.svg``:
+
+- ``joint_ankle``, ``joint_knee``, ``joint_hip`` (Figures 16-18): (a) joint angle of model-V and
+  model-A, (b) A − V tracking error, (c) joint torque (PID and net);
+- ``com_paths``: COMB, COM-V and COM-A in the sagittal plane;
+- ``postures`` (Figure 15): stick figures of model-A (model-V dashed) at evenly spaced times;
+- ``forces``: seat force, ground reaction force, centre of pressure against the foot's extent and
+  the COM-A tracking error against time.
+
+Drawing convention, stated in every caption: world x is posterior and y up (DESIGN.md §1), drawn
+with x increasing to the right, so the person faces LEFT (−x) and rises towards the left.
+"""
+from __future__ import annotations
+
+from os import PathLike
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from matplotlib.figure import Figure
+from matplotlib.patches import Circle, Polygon, Rectangle
+
+from . import _as_tables, _summary_get, joint_positions
+from ..tables import JOINTS, Tables
+
+#: Names of the figures :func:`plot_all` writes (without extension).
+FIGURES = ("joint_ankle", "joint_knee", "joint_hip", "com_paths", "postures", "forces")
+
+_C_V = "#1f77b4"   # model-V / COM-V
+_C_A = "#d62728"   # model-A / COM-A
+_C_B = "black"     # COMB
+_C_PID = "#2ca02c"
+_C_NET = "#9467bd"
+
+_ORIENTATION = ("World x is posterior, y up; drawn with x to the right, so the person faces left (−x).")
+
+_JOINT_TEXT = {
+    "ankle": ("Ankle angle θ_ankle = shank relative to foot (relative D-H angle about z, "
+              "counter-clockwise positive): 90° = shank vertical, > 90° dorsiflexion (knee ahead of "
+              "the ankle). Torque > 0 = dorsiflexion, < 0 = plantar flexion (thesis §6.2)."),
+    "knee": ("Knee angle θ_knee = thigh relative to shank: 0° = straight, negative = flexed "
+             "(−90° seated). Torque > 0 = extension, < 0 = flexion (thesis §6.2)."),
+    "hip": ("Hip angle θ_hip = HAT relative to thigh: 0° = upright, positive = trunk flexed "
+            "forward (≈ 90° seated). Torque > 0 = flexion, < 0 = extension (thesis §6.2)."),
+}
+_FIG_NO = {"ankle": 16, "knee": 17, "hip": 18}
+
+
+def _events(tables: Tables) -> dict[str, float]:
+    events = _summary_get(tables.summary, "events", default={}) or {}
+    out = {}
+    for key, label in (("onset", "onset"), ("seat_off", "seat-off"), ("end_of_rise", "end of rise")):
+        value = events.get(key) if isinstance(events, dict) else None
+        if isinstance(value, (int, float)) and np.isfinite(value):
+            out[label] = float(value)
+    return out
+
+
+def _mark_events(ax, events: dict[str, float], label: bool = False) -> None:
+    styles = {"onset": ":", "seat-off": "--", "end of rise": "-."}
+    for name, t in events.items():
+        ax.axvline(t, color="0.45", lw=0.8, ls=styles.get(name, ":"))
+        if label:
+            ax.annotate(name, (t, 1.0), xycoords=("data", "axes fraction"), xytext=(2, -2),
+                        textcoords="offset points", ha="left", va="top", fontsize=7, color="0.35")
+
+
+def _caption(fig: Figure, text: str, bottom: float = 0.01) -> None:
+    fig.text(0.01, bottom, text, ha="left", va="bottom", fontsize=7.5, wrap=True, color="0.2")
+
+
+def _save(fig: Figure, out_dir: Path, name: str, dpi: int) -> list[Path]:
+    paths = []
+    for ext in ("png", "svg"):
+        path = out_dir / f"{name}.{ext}"
+        fig.savefig(path, dpi=dpi if ext == "png" else None)
+        paths.append(path)
+    return paths
+
+
+def _peak_text(t: np.ndarray, y: np.ndarray) -> str:
+    if not np.any(np.isfinite(y)):
+        return ""
+    i_max, i_min = int(np.nanargmax(y)), int(np.nanargmin(y))
+    return (f"max {y[i_max]:.1f} N m at {t[i_max]:.2f} s\n"
+            f"min {y[i_min]:.1f} N m at {t[i_min]:.2f} s")
+
+
+def joint_figure(tables: Tables, joint: str, limits=None) -> Figure:
+    """Figure 16/17/18 analogue for ``joint``: angle (V, A), A − V, torque (PID, net)."""
+    from ..params import TABLE5_MODEL_V
+    limits = limits or TABLE5_MODEL_V
+    t = tables.time
+    ev = _events(tables)
+    fig = Figure(figsize=(7.5, 7.4), layout="constrained")
+    fig.get_layout_engine().set(rect=(0, 0.07, 1, 0.93))
+    ax_a, ax_e, ax_t = fig.subplots(3, 1, sharex=True, height_ratios=(3, 1.2, 3))
+    v, a = tables.angles[f"{joint}_V"], tables.angles[f"{joint}_A"]
+    ax_a.plot(t, v, color=_C_V, ls="--", lw=1.6, label="model-V")
+    ax_a.plot(t, a, color=_C_A, lw=1.4, label="model-A")
+    i = JOINTS.index(joint)
+    for bound in (limits.min_deg[i], limits.max_deg[i]):
+        ax_a.axhline(bound, color="0.6", lw=0.7, ls=(0, (1, 2)))
+    ax_a.plot([], [], color="0.6", lw=0.7, ls=(0, (1, 2)), label="model-V limits (Table 5)")
+    ax_a.set_ylabel(f"θ_{joint} (deg)")
+    ax_a.set_title(f"(a) {joint} joint angle", loc="left", fontsize=10)
+    ax_a.legend(fontsize=8, loc="best")
+    _mark_events(ax_a, ev, label=True)
+
+    err = a - v
+    ax_e.plot(t, err, color="0.2", lw=1.0)
+    ax_e.axhline(0.0, color="0.7", lw=0.6)
+    ax_e.set_ylabel("A − V (deg)")
+    ax_e.set_title(f"tracking error, max |A − V| = {np.nanmax(np.abs(err)):.2f}°", loc="left", fontsize=9)
+    _mark_events(ax_e, ev)
+
+    pid, net = tables.torques[f"{joint}_pid"], tables.torques[f"{joint}_net"]
+    ax_t.plot(t, pid, color=_C_PID, lw=1.5, label="PID (controller)")
+    ax_t.plot(t, net, color=_C_NET, lw=1.2, ls="--", label="net (acting on the joint)")
+    ax_t.axhline(0.0, color="0.7", lw=0.6)
+    ax_t.set_ylabel(f"τ_{joint} (N m)")
+    ax_t.set_xlabel("time (s)")
+    ax_t.set_title(f"(b) {joint} joint torque of model-A", loc="left", fontsize=10)
+    ax_t.legend(fontsize=8, loc="upper right")
+    ax_t.text(0.01, 0.03, "PID: " + _peak_text(t, pid).replace("\n", "; "), transform=ax_t.transAxes,
+              fontsize=7.5, color=_C_PID, va="bottom")
+    _mark_events(ax_t, ev)
+    for ax in (ax_a, ax_e, ax_t):
+        ax.grid(alpha=0.25)
+    fig.suptitle(f"{joint.capitalize()} joint (cf. thesis Figure {_FIG_NO[joint]})", fontsize=11)
+    _caption(fig, _JOINT_TEXT[joint] + " Net = the torque acting on model-A's joint: PID torque plus "
+             "physiological damping and limit cushions. Model-A is the body, model-V the CNS's "
+             "internal model. Vertical lines: movement events.")
+    return fig
+
+
+def com_figure(tables: Tables) -> Figure:
+    """COMB, COM-V and COM-A paths in the sagittal plane."""
+    c = tables.com
+    fig = Figure(figsize=(7.0, 5.8), layout="constrained")
+    fig.get_layout_engine().set(rect=(0, 0.1, 1, 0.9))
+    ax = fig.subplots()
+    ax.plot(c["comb_x"], c["comb_y"], color=_C_B, ls="--", lw=1.6, label="COMB (desired)")
+    ax.plot(c["com_v_x"], c["com_v_y"], color=_C_V, lw=1.4, label="COM-V (model-V)")
+    ax.plot(c["com_a_x"], c["com_a_y"], color=_C_A, lw=1.2, label="COM-A (model-A)")
+    for key, col in (("comb", _C_B), ("com_a", _C_A)):
+        ax.plot(c[f"{key}_x"][0], c[f"{key}_y"][0], "o", color=col, ms=5, mfc="white")
+        ax.plot(c[f"{key}_x"][-1], c[f"{key}_y"][-1], "s", color=col, ms=5, mfc="white")
+    ax.plot([0.3516, 0.0973], [0.6466, 0.9574], "*", color="goldenrod", ms=11, zorder=5,
+            label="thesis COMB start/end (§6.1)")
+    toe = _summary_get(tables.summary, "foot", "toe_x_m", default=0.0)
+    heel = _summary_get(tables.summary, "foot", "heel_x_m", default=0.16)
+    ankle = _summary_get(tables.summary, "foot", "ankle_x_m", default=0.11)
+    ax.axvspan(toe, heel, color="green", alpha=0.08, label="foot, toe (GTC) to heel")
+    ax.axvline(ankle, color="green", lw=0.7, ls=":")
+    ax.set_xlabel("x (m), posterior →")
+    ax.set_ylabel("y (m), up")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(alpha=0.25)
+    ax.legend(fontsize=8, loc="lower left")
+    ax.set_title("Centre-of-mass paths, sit to stand (circle: start, square: end)", fontsize=10)
+    _caption(fig, "COMB: desired path commanded to model-V's COM PD; COM-V / COM-A: whole-body "
+             "COM (four links, foot included) of model-V / model-A. " + _ORIENTATION +
+             " The person moves from right (seated, behind the feet) to left (standing over the "
+             "feet). Dotted line: ankle joint.")
+    return fig
+
+
+def _draw_scene(ax, tables: Tables) -> None:
+    summ = tables.summary
+    toe = _summary_get(summ, "foot", "toe_x_m", default=0.0)
+    heel = _summary_get(summ, "foot", "heel_x_m", default=0.16)
+    ax.axhline(0.0, color="0.4", lw=1.0)
+    ax.add_patch(Rectangle((-1.0, -0.05), 3.0, 0.05, color="0.88", zorder=0))
+    if _summary_get(summ, "seat", "enabled", default=False):
+        h = _summary_get(summ, "seat", "height_m")
+        x = _summary_get(summ, "seat", "x_m")
+        if h is not None and x is not None:
+            front, back = x - 0.22, x + 0.12
+            ax.add_patch(Rectangle((front, h - 0.04), back - front, 0.04, color="#c8b28a", zorder=1))
+            for leg in (front + 0.02, back - 0.04):
+                ax.add_patch(Rectangle((leg, 0.0), 0.02, h - 0.04, color="#c8b28a", zorder=1))
+    ax.add_patch(Polygon([(toe, 0.0), (heel, 0.0), (heel, 0.045), (0.11, 0.07)],
+                         closed=True, color="0.5", zorder=2))
+
+
+def _stick(ax, pts: dict[str, np.ndarray], i: int, head: bool = False, **style) -> None:
+    chain = np.array([pts[k][i] for k in ("ankle", "knee", "hip", "head")])
+    ax.plot(chain[:, 0], chain[:, 1], **style)
+    if head:  # a head drawn inside the HAT's far end, as a visual cue only
+        d = chain[3] - chain[2]
+        centre = chain[3] - 0.1 * d / max(np.hypot(*d), 1e-9)
+        ax.add_patch(Circle(centre, 0.1, fill=False, lw=2.0, color=style.get("color"),
+                            zorder=style.get("zorder", 4)))
+
+
+def postures_figure(tables: Tables, n: int = 8, body=None) -> Figure:
+    """Figure 15 analogue: model-A stick figures at ``n`` evenly spaced times."""
+    t = tables.time
+    ev = _events(tables)
+    t0 = ev.get("onset", float(t[0]))
+    t1 = ev.get("end of rise", float(t[-1]))
+    if not t1 > t0:
+        t0, t1 = float(t[0]), float(t[-1])
+    times = np.linspace(t0, t1, n)
+    idx = [int(np.argmin(np.abs(t - ti))) for ti in times]
+    pa = joint_positions(tables, "A", body)
+    pv = joint_positions(tables, "V", body)
+    c = tables.com
+    fig = Figure(figsize=(1.75 * n + 0.6, 4.3), layout="constrained")
+    fig.get_layout_engine().set(rect=(0, 0.1, 1, 0.9))
+    axes = np.atleast_1d(fig.subplots(1, n, sharey=True))
+    for k, (ax, i) in enumerate(zip(axes, idx)):
+        _draw_scene(ax, tables)
+        _stick(ax, pv, i, color=_C_V, lw=1.3, ls="--", alpha=0.8, zorder=3)
+        _stick(ax, pa, i, head=True, color=_C_A, lw=3.0, marker="o", ms=4, solid_capstyle="round", zorder=4)
+        ax.plot(c["comb_x"][i], c["comb_y"][i], "x", color=_C_B, ms=7, mew=1.5, zorder=6)
+        ax.plot(c["com_a_x"][i], c["com_a_y"][i], "o", color=_C_A, mfc="white", ms=6, mew=1.5, zorder=5)
+        ax.set_xlim(-0.45, 0.75)
+        ax.set_ylim(-0.05, 1.8)
+        ax.set_aspect("equal")
+        ax.set_title(f"t = {t[i]:.2f} s", fontsize=9)
+        ax.set_xticks([0.0, 0.5])
+        ax.tick_params(labelsize=7)
+        ax.set_xlabel("x (m)", fontsize=8)
+        if k == 0:
+            ax.set_ylabel("y (m)", fontsize=8)
+    axes[0].plot([], [], color=_C_A, lw=3, label="model-A")
+    axes[0].plot([], [], color=_C_V, lw=1.3, ls="--", label="model-V")
+    axes[0].plot([], [], "o", color=_C_A, mfc="white", label="COM-A")
+    axes[0].plot([], [], "x", color=_C_B, label="COMB")
+    axes[0].legend(fontsize=6.5, loc="upper left", frameon=False)
+    fig.suptitle("Intermediate postures of model-A during sit to stand (cf. thesis Figure 15)", fontsize=11)
+    _caption(fig, "Stick figure: ankle–knee–hip–head of model-A (solid) and model-V (dashed) at "
+             f"{n} evenly spaced times from movement onset to end of rise; grey: foot (toe at GTC, "
+             "x = 0) and ground; brown: seat (its top at the seat height). " + _ORIENTATION, bottom=0.01)
+    return fig
+
+
+def forces_figure(tables: Tables) -> Figure:
+    """Seat force, ground reaction, centre of pressure vs the foot, COM-A tracking error."""
+    t = tables.time
+    c = tables.com
+    ev = _events(tables)
+    summ = tables.summary
+    fig = Figure(figsize=(7.5, 9.0), layout="constrained")
+    fig.get_layout_engine().set(rect=(0, 0.06, 1, 0.94))
+    ax_s, ax_g, ax_p, ax_e = fig.subplots(4, 1, sharex=True)
+
+    seat_on = _summary_get(summ, "seat", "enabled", default=True)
+    ax_s.plot(t, c["seat_fy"], color="#8c564b", lw=1.4)
+    ax_s.set_ylabel("seat force (N)")
+    ax_s.set_title("(a) vertical seat force on model-A's hip" + ("" if seat_on else " (seat disabled)"),
+                   loc="left", fontsize=10)
+    _mark_events(ax_s, ev, label=True)
+
+    ax_g.plot(t, c["grf_y"], color="0.1", lw=1.4, label="GRF y (vertical)")
+    ax_g.plot(t, c["grf_x"], color="0.5", lw=1.2, ls="--", label="GRF x (posterior +)")
+    from ..params import BodyParameters
+    body = BodyParameters()
+    weight = body.total_mass * body.gravity
+    ax_g.axhline(weight, color="0.6", lw=0.7, ls=":")
+    ax_g.annotate(f"body weight {weight:.0f} N", (t[0], weight), xytext=(2, 2),
+                  textcoords="offset points", fontsize=7, color="0.4")
+    ax_g.set_ylabel("force (N)")
+    ax_g.set_title("(b) ground reaction force on the foot", loc="left", fontsize=10)
+    ax_g.legend(fontsize=8, loc="center right")
+    _mark_events(ax_g, ev)
+
+    toe = _summary_get(summ, "foot", "toe_x_m", default=0.0)
+    heel = _summary_get(summ, "foot", "heel_x_m", default=0.16)
+    ankle = _summary_get(summ, "foot", "ankle_x_m", default=0.11)
+    cop = np.asarray(c["cop_x"], dtype=float)
+    ax_p.axhspan(toe, heel, color="green", alpha=0.12, label="foot: toe (GTC) to heel")
+    ax_p.axhline(ankle, color="green", lw=0.8, ls=":", label="ankle joint")
+    inside = np.where((cop >= toe) & (cop <= heel), cop, np.nan)
+    outside = np.where((cop < toe) | (cop > heel), cop, np.nan)
+    ax_p.plot(t, inside, color="0.1", lw=1.4, label="CoP on the foot")
+    ax_p.plot(t, outside, color="#d62728", lw=1.6, label="CoP outside the foot")
+    unloaded = ~np.isfinite(cop)
+    if unloaded.any():
+        ax_p.fill_between(t, 0, 1, where=unloaded, transform=ax_p.get_xaxis_transform(),
+                          color="0.5", alpha=0.15, step="mid", label="foot unloaded (no CoP)")
+    frac = np.mean(np.isfinite(outside)) * 100
+    ax_p.set_ylabel("CoP x (m), posterior +")
+    ax_p.set_title(f"(c) centre of pressure vs the foot's extent (outside {frac:.0f} % of the time)",
+                   loc="left", fontsize=10)
+    ax_p.legend(fontsize=7, loc="best")
+    _mark_events(ax_p, ev)
+
+    ex = (c["com_a_x"] - c["comb_x"]) * 1e3
+    ey = (c["com_a_y"] - c["comb_y"]) * 1e3
+    ax_e.plot(t, ex, color=_C_A, lw=1.2, label="x")
+    ax_e.plot(t, ey, color=_C_V, lw=1.2, label="y")
+    ax_e.plot(t, np.hypot(ex, ey), color="0.2", lw=1.0, ls="--", label="|COM-A − COMB|")
+    ax_e.axhline(0.0, color="0.7", lw=0.6)
+    ax_e.set_ylabel("COM-A − COMB (mm)")
+    ax_e.set_xlabel("time (s)")
+    ax_e.set_title("(d) COM-A tracking error", loc="left", fontsize=10)
+    ax_e.legend(fontsize=8, loc="best")
+    _mark_events(ax_e, ev)
+    for ax in (ax_s, ax_g, ax_p, ax_e):
+        ax.grid(alpha=0.25)
+    fig.suptitle("Seat, ground reaction and COM tracking", fontsize=11)
+    _caption(fig, "World x posterior, y up (DESIGN.md §1). The GRF and CoP come from the foot's "
+             "balance (ankle force and torque, foot weight); the CoP is undefined while the foot's "
+             "vertical load is under 1 N. The thesis welds the foot, so a CoP behind the heel "
+             "(red) means that real feet would lift off there.")
+    return fig
+
+
+def plot_all(source: Any, out_dir: str | PathLike | None = None, *, dpi: int = 120,
+             body=None, n_postures: int = 8) -> list[Path]:
+    """Write every figure of :data:`FIGURES` as PNG and SVG; return the paths written.
+
+    ``source`` is a :class:`Tables`, a Result (anything with ``.tables()``) or an output folder;
+    ``out_dir`` defaults to ``<folder>/figures`` when ``source`` is a folder.
+    """
+    if out_dir is None:
+        if isinstance(source, (str, PathLike)):
+            out_dir = Path(source) / "figures"
+        else:
+            raise ValueError("out_dir is required unless source is an output folder")
+    tables = _as_tables(source)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    builders = {f"joint_{j}": (lambda j=j: joint_figure(tables, j)) for j in JOINTS}
+    builders["com_paths"] = lambda: com_figure(tables)
+    builders["postures"] = lambda: postures_figure(tables, n_postures, body)
+    builders["forces"] = lambda: forces_figure(tables)
+    paths: list[Path] = []
+    for name in FIGURES:
+        paths += _save(builders[name](), out, name, dpi)
+    return paths
