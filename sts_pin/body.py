@@ -156,8 +156,8 @@ class Body:
         fext = pin.StdVec_Force()
         for _ in range(model.njoints):
             fext.append(pin.Force.Zero())
+        pin.forwardKinematics(model, data, q)  # rnea leaves oMi alone
         if seat_force:
-            pin.forwardKinematics(model, data, q)
             hip = model.getJointId("hip")
             p = data.oMi[hip].translation
             f = np.array([0.0, seat_force, 0.0])

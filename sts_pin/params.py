@@ -63,13 +63,13 @@ class Link:
     """(Ixx, Iyy, Izz, Ixy, Ixz, Iyz) about the COM in the body frame, kg m² (Table 1)."""
 
     def __post_init__(self) -> None:
-        _positive(f"{self.name}.mass", self.mass)
-        _positive(f"{self.name}.length", self.length)
-        _finite(f"{self.name}.com_x", self.com_x)
+        _positive(f"body.{self.name}.mass", self.mass)
+        _positive(f"body.{self.name}.length", self.length)
+        _finite(f"body.{self.name}.com_x", self.com_x)
         if len(self.inertia) != 6:
-            raise ParameterError(f"{self.name}.inertia needs 6 values (Ixx, Iyy, Izz, Ixy, Ixz, Iyz)")
+            raise ParameterError(f"body.{self.name}.inertia needs 6 values (Ixx, Iyy, Izz, Ixy, Ixz, Iyz)")
         for label, value in zip(("Ixx", "Iyy", "Izz"), self.inertia[:3]):
-            _positive(f"{self.name}.inertia.{label}", value)
+            _positive(f"body.{self.name}.inertia.{label}", value)
 
 
 # Table 1. Masses are Dumas (2007) male fractions of a 72.6 kg subject: the chain is the HAT on
@@ -188,9 +188,9 @@ class PIDGains:
     """Integral gain Se of (ankle, knee, hip), N m/(rad s) (Table 6; DESIGN.md §3)."""
 
     def __post_init__(self) -> None:
-        _per_joint("pid.kp", self.kp, _non_negative)
-        _per_joint("pid.kd", self.kd, _non_negative)
-        _per_joint("pid.ki", self.ki, _non_negative)
+        _per_joint("model_a.pid.kp", self.kp, _non_negative)
+        _per_joint("model_a.pid.kd", self.kd, _non_negative)
+        _per_joint("model_a.pid.ki", self.ki, _non_negative)
 
 
 @dataclass(frozen=True)

@@ -44,6 +44,8 @@ class InitialState:
     """Net joint torques that hold the seated posture with the seat's share, N m."""
     family: tuple[np.ndarray, np.ndarray]
     """Ends of the seated posture family within the model-V limits, rad."""
+    static_residual: float
+    """Largest |state derivative| at t0 (0 for a static start; not 0 when a K_I is 0)."""
 
 
 def build(config: SimulationConfig) -> tuple[System, InitialState]:
@@ -92,7 +94,10 @@ def build(config: SimulationConfig) -> tuple[System, InitialState]:
     x0 = system.layout.pack({model_v.name: np.concatenate([q0, np.zeros(3)]),
                              model_a.name: np.concatenate([q0, np.zeros(3)]),
                              pid.name: pid.integral_for(hold)})
-    return system, InitialState(x0, q0, seated.residual, sag, seat_force, seat_height, float(hip[0]), hold, family)
+    start_acc = float(np.abs(system.rhs(0.0, x0)).max())
+    system.n_rhs = 0
+    return system, InitialState(x0, q0, seated.residual, sag, seat_force, seat_height, float(hip[0]),
+                                hold, family, start_acc)
 
 
 def output_grid(config: SimulationConfig) -> np.ndarray:
@@ -221,6 +226,7 @@ def _summary(r: Result, init: InitialState, stats, config: SimulationConfig, hee
             "pd_sag_m": init.pd_sag,
             "static_net_torque_N_m": dict(zip(JOINTS, init.static_torque.tolist())),
             "seat_force_N": init.seat_force,
+            "static_residual": init.static_residual,
             "posture_family_deg": {"lowest_ankle": dict(zip(JOINTS, deg(lo_v).tolist())),
                                    "highest_ankle": dict(zip(JOINTS, deg(hi_v).tolist()))}},
         "final_posture_deg": dict(zip(JOINTS, deg(r.angles_a[-1]).tolist())),

@@ -1,0 +1,33 @@
+import numpy as np
+import pytest
+
+import sts_pin
+from sts_pin.body import Body
+
+
+@pytest.fixture(scope="session")
+def body():
+    return Body()
+
+
+@pytest.fixture(scope="session")
+def default_run():
+    """The default sit-to-stand (seat on)."""
+    return sts_pin.simulate()
+
+
+@pytest.fixture(scope="session")
+def seatless_run():
+    """The thesis's seat-less model."""
+    return sts_pin.simulate(sts_pin.with_seat(sts_pin.SimulationConfig(), False))
+
+
+def fd_jacobian(f, x, h=1e-6):
+    """Central finite differences of f at x (columns = ∂f/∂x_j)."""
+    x = np.asarray(x, dtype=float)
+    cols = []
+    for j in range(x.size):
+        e = np.zeros_like(x)
+        e[j] = h
+        cols.append((np.asarray(f(x + e)) - np.asarray(f(x - e))) / (2 * h))
+    return np.stack(cols, axis=-1)

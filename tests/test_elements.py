@@ -1,0 +1,123 @@
+"""Force elements and controllers at hand-computed points, edges included."""
+import math
+
+import numpy as np
+import pytest
+
+from sts_pin.control.cns_pd import ComPD
+from sts_pin.control.pid import JointPID
+from sts_pin.elements.cushion import Cushion
+from sts_pin.elements.seat import Seat
+from sts_pin.params import (CushionParameters, JointLimits, ModelVParameters, PIDGains,
+                            SeatParameters)
+
+LIMITS = JointLimits((78.0, -100.0, 0.0), (90.0, 0.0, 117.0), (6.0, 4.0, 8.0))
+C2, R2 = 5.0, 20.0
+
+
+@pytest.fixture
+def cushion():
+    return Cushion(LIMITS, CushionParameters(stiffness=C2, damping=R2))
+
+
+def at(ankle=85.0, knee=-50.0, hip=60.0):
+    return np.radians([ankle, knee, hip])
+
+
+def test_zero_inside_and_at_the_limits(cushion):
+    for q in (at(), at(78.0, -100.0, 0.0), at(90.0, 0.0, 117.0)):
+        tau, dq, dv = cushion.torque_and_partials(q, np.array([1.0, -1.0, 1.0]))
+        np.testing.assert_array_equal(tau, 0.0)
+        np.testing.assert_array_equal(dq, 0.0)
+        np.testing.assert_array_equal(dv, 0.0)
+
+
+def test_half_deformation_beyond_the_maximum(cushion):
+    # ankle 3 deg past 90: r = 0.5, f = r²/(1 − r²) = 1/3 (eq 19)
+    q = at(ankle=93.0)
+    f = 0.25 / 0.75
+    tau_still = cushion.torque(q, np.zeros(3))[0]
+    assert tau_still == pytest.approx(-C2 * f)
+    # moving into the limit: R2 f ω added (eq 17, ω >= 0 at the maximum)
+    assert cushion.torque(q, np.array([0.4, 0, 0]))[0] == pytest.approx(-C2 * f - R2 * f * 0.4)
+    # recovering (ω < 0): only the C2 term
+    assert cushion.torque(q, np.array([-0.4, 0, 0]))[0] == pytest.approx(-C2 * f)
+
+
+def test_below_the_minimum(cushion):
+    # knee 2 deg below -100: θ_d < 0, r = 0.5, sign −1: pushes back up (eq 18)
+    q = at(knee=-102.0)
+    f = 1.0 / 3.0
+    assert cushion.torque(q, np.zeros(3))[1] == pytest.approx(C2 * f)
+    assert cushion.torque(q, np.array([0, -0.3, 0]))[1] == pytest.approx(C2 * f + R2 * f * 0.3)
+    assert cushion.torque(q, np.array([0, 0.3, 0]))[1] == pytest.approx(C2 * f)
+
+
+def test_80_percent_gives_the_thesis_torque(cushion):
+    """§6.1: C2 = 5 N m keeps the opposing torque under 10 N m at 80 % of the deformation."""
+    q = at(hip=117.0 + 0.8 * 8.0)
+    tau = cushion.torque(q, np.zeros(3))[2]
+    assert tau == pytest.approx(-C2 * 0.64 / 0.36)
+    assert abs(tau) < 10.0
+
+
+def test_tangent_continuation_past_95_percent(cushion):
+    r0 = 0.95
+    f0, df0 = r0**2 / (1 - r0**2), 2 * r0 / (1 - r0**2) ** 2
+    for r in (0.97, 0.999, 1.2):
+        q = at(hip=117.0 + r * 8.0)
+        assert cushion.torque(q, np.zeros(3))[2] == pytest.approx(-C2 * (f0 + df0 * (r - r0)))
+    # C¹ at the junction: value and slope agree from both sides
+    eps = 1e-7
+    left = cushion.shape(np.array([r0 - eps]))
+    right = cushion.shape(np.array([r0 + eps]))
+    assert right[0][0] - left[0][0] == pytest.approx(2 * eps * df0, rel=1e-3)
+    assert left[1][0] == pytest.approx(right[1][0], rel=1e-5)
+    assert cushion.fraction(at(hip=117.0 + 8.0))[2] == pytest.approx(1.0)
+
+
+def test_cushion_partials_match_finite_differences(cushion):
+    for q, w in ((at(93.0, -102.0, 124.0), np.array([0.3, -0.2, 0.1])),
+                 (at(95.9, -103.9, 124.0), np.array([-0.3, 0.2, 0.5]))):
+        _, dq, dv = cushion.torque_and_partials(q, w)
+        h = 1e-7
+        for j in range(3):
+            e = np.zeros(3)
+            e[j] = h
+            fd_q = (cushion.torque(q + e, w) - cushion.torque(q - e, w))[j] / (2 * h)
+            fd_v = (cushion.torque(q, w + e) - cushion.torque(q, w - e))[j] / (2 * h)
+            assert dq[j] == pytest.approx(fd_q, rel=1e-5)
+            assert dv[j] == pytest.approx(fd_v, rel=1e-5)
+
+
+def test_seat_force():
+    seat = Seat(SeatParameters(stiffness=2e5, damping=2e3), height=0.5)
+    assert seat.force(0.51, 0.0) == (0.0, 0.0, 0.0)  # above the seat: no contact
+    assert seat.force(0.5, -1.0) == (0.0, 0.0, 0.0)  # touching: δ = 0
+    f, dy, dvy = seat.force(0.498, 0.0)
+    assert f == pytest.approx(2e5 * 0.002) and dy == -2e5 and dvy == -2e3
+    assert seat.force(0.498, 0.1)[0] == pytest.approx(400.0 - 200.0)  # rising: damper unloads
+    assert seat.force(0.498, 0.3) == (0.0, 0.0, 0.0)  # the damper never pulls
+    assert seat.force(0.498, -0.1)[0] == pytest.approx(600.0)  # sinking in: damper adds
+
+
+def test_pid_output_and_state():
+    pid = JointPID(PIDGains(kp=(5e4, 4e4, 3e4), kd=(5e3, 4e3, 3e3), ki=(5e3, 4e3, 3e3)))
+    tv, wv = np.array([1.0, -0.5, 1.2]), np.array([0.1, 0.2, -0.3])
+    ta, wa = np.array([0.99, -0.49, 1.21]), np.array([0.12, 0.2, -0.25])
+    z = np.array([0.002, -0.001, 0.0])
+    tau = pid.output(z, tv, wv, ta, wa)
+    expected = [5e4 * 0.01 + 5e3 * -0.02 + 5e3 * 0.002,
+                4e4 * -0.01 + 0.0 + 4e3 * -0.001,
+                3e4 * -0.01 + 3e3 * -0.05 + 0.0]
+    np.testing.assert_allclose(tau, expected)
+    np.testing.assert_allclose(pid.derivative(tv, ta), tv - ta)
+    hold = np.array([140.0, 141.0, -51.0])
+    np.testing.assert_allclose(pid.output(pid.integral_for(hold), tv, wv, tv, wv), hold)
+
+
+def test_com_pd_pulls_toward_comb():
+    pd = ComPD(ModelVParameters())
+    f = pd.force(np.array([0.3, 0.7]), np.array([0.0, 0.1]), np.array([0.301, 0.699]), np.zeros(2))
+    np.testing.assert_allclose(f, [1e6 * -0.001, 1e6 * 0.001 + 1e5 * 0.1])
+    assert pd.static_sag(59.44 * 9.81) == pytest.approx(5.831064e-4)

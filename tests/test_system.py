@@ -1,0 +1,91 @@
+"""State layout and the analytic Jacobian of the right-hand side."""
+import numpy as np
+import pytest
+
+import sts_pin
+from sts_pin.system import StateLayout
+
+from conftest import fd_jacobian
+
+
+@pytest.fixture(scope="module")
+def built():
+    return sts_pin.build(sts_pin.SimulationConfig())
+
+
+def _state(system, init, qv_deg, qa_deg, vv, va, z_scale=1.0):
+    layout = system.layout
+    return layout.pack({"model_v": np.concatenate([np.radians(qv_deg), vv]),
+                        "model_a": np.concatenate([np.radians(qa_deg), va]),
+                        "model_a.pid": init.x[layout.slices["model_a.pid"]] * z_scale})
+
+
+def test_labels_name_every_state(built):
+    system, _ = built
+    labels = system.layout.labels
+    assert len(labels) == len(set(labels)) == 15
+    assert labels[system.layout.index("model_a.pid.integral[knee]")] == "model_a.pid.integral[knee]"
+    assert "model_v.q[ankle]" in labels and "model_a.v[hip]" in labels
+
+
+def test_layout_rejects_duplicates_and_bad_lengths(built):
+    system, _ = built
+    with pytest.raises(ValueError, match="duplicate"):
+        StateLayout([system.model_v, system.model_v])
+    with pytest.raises(ValueError, match="expected 3"):
+        system.layout.pack({"model_a.pid": np.zeros(2)})
+
+
+def test_reordering_components_leaves_the_rhs_unchanged(built):
+    system, init = built
+    from sts_pin.system import System
+    other = System(system.model_v, system.model_a, system.pid, system.trajectory)
+    other.layout = StateLayout([system.pid, system.model_a, system.model_v])
+    other._vq, other._vv = other.layout.split("model_v", 2)
+    other._aq, other._av = other.layout.split("model_a", 2)
+    other._z = other.layout.split("model_a.pid")
+    x = _state(system, init, [92.0, -60.0, 100.0], [91.5, -61.0, 101.0],
+               np.array([0.1, 0.5, -0.2]), np.array([0.12, 0.45, -0.25]))
+    parts = {name: x[s] for name, s in system.layout.slices.items()}
+    y = other.layout.pack(parts)
+    dx, dy = system.rhs(1.2, x), other.rhs(1.2, y)
+    for name, s in system.layout.slices.items():
+        np.testing.assert_allclose(dy[other.layout.slices[name]], dx[s], rtol=1e-12)
+
+
+CASES = {
+    # model-V ankle in its cushion moving in, model-A on the seat, trajectory moving
+    "cushion_and_seat": ([93.0, -83.0, 108.0], [90.0, -84.0, 108.2],
+                         [0.2, 0.4, -0.3], [0.25, 0.38, -0.28], 1.0),
+    # off the seat, cushion recovering (ω < 0), model-A hip in its own cushion
+    "free_hip_cushion": ([92.0, -20.0, 40.0], [91.0, -22.0, 133.0],
+                         [-0.2, 0.6, -0.5], [-0.1, 0.7, 0.4], 2.5),
+    # the seated start
+    "seated": None,
+}
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_analytic_jacobian_matches_finite_differences(built, case):
+    system, init = built
+    if CASES[case] is None:
+        x, t = init.x.copy(), 0.0
+    else:
+        qv, qa, vv, va, t = CASES[case]
+        x = _state(system, init, qv, qa, np.array(vv), np.array(va))
+    J = system.jacobian(t, x)
+    J_fd = fd_jacobian(lambda y: system.rhs(t, y), x, h=1e-7)
+    scale = np.abs(J_fd).max(axis=1, keepdims=True) + 1.0
+    np.testing.assert_allclose(J / scale, J_fd / scale, atol=2e-6)
+    if case == "cushion_and_seat":
+        qa_hip = system.model_a.body.hip_jacobian(x[system.layout.slices["model_a"]][:3])[0]
+        assert qa_hip[1] < system.model_a.seat.height  # the seat really is pressed
+        assert system.model_v.cushion.fraction(np.radians(qv))[0] > 0.3
+
+
+def test_static_equilibrium_at_t0(built):
+    system, init = built
+    dx = system.rhs(0.0, init.x)
+    assert np.abs(dx).max() < 1e-9
+    assert init.ik_residual < 1e-9
+    assert init.pd_sag == pytest.approx(59.44 * 9.81 / 1e6)

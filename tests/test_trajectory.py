@@ -1,0 +1,71 @@
+"""COMB: the default piecewise quintic and user CSV files."""
+import numpy as np
+import pytest
+
+from sts_pin.params import ParameterError, TrajectoryParameters
+from sts_pin.trajectory import CsvTrajectory, QuinticTrajectory, TrajectoryError
+
+
+def test_default_knots():
+    traj = QuinticTrajectory()
+    p = TrajectoryParameters()
+    assert traj(0.0) == (0.3516, 0.6466, 0.0, 0.0)
+    x, y, vx, vy = traj(4.0)
+    assert (x, y, vx, vy) == pytest.approx((0.0973, 0.9574, 0.0, 0.0))
+    # x moves over the first 80 % of 3.11 s from 0.5 s, y over the last 90 %
+    tx_mid = 0.5 + 0.4 * 3.11
+    ty_mid = 0.5 + 0.55 * 3.11
+    assert traj(tx_mid)[0] == pytest.approx(0.5 * (0.3516 + 0.0973))
+    assert traj(ty_mid)[1] == pytest.approx(0.5 * (0.6466 + 0.9574))
+    # minimum-jerk peak speed 15/8 of the mean
+    assert traj(tx_mid)[2] == pytest.approx(1.875 * (0.0973 - 0.3516) / (0.8 * 3.11))
+    assert traj(0.5 + 0.1 * 3.11)[1] == 0.6466  # y has not started yet
+    assert traj(0.5 + 0.8 * 3.11 + 1e-9)[0] == pytest.approx(0.0973)
+
+
+def test_quintic_is_c2():
+    traj = QuinticTrajectory()
+    t = np.linspace(0, 4, 40001)
+    s = traj.sample(t)
+    dt = t[1] - t[0]
+    np.testing.assert_allclose(np.gradient(s[:, 0], dt), s[:, 2], atol=1e-5)
+    acc = np.gradient(s[:, 2], dt)
+    assert np.abs(np.diff(acc)).max() < 1e-3  # no jumps in acceleration at the knots
+
+
+def test_parameters_validate():
+    with pytest.raises(ParameterError, match="x_window"):
+        TrajectoryParameters(x_window=(0.5, 0.4))
+    with pytest.raises(ParameterError, match="duration"):
+        TrajectoryParameters(duration=0.0)
+
+
+def test_csv_reproduces_a_quintic(tmp_path):
+    traj = QuinticTrajectory()
+    t = np.linspace(0, 4, 81)
+    s = traj.sample(t)
+    path = tmp_path / "comb.csv"
+    np.savetxt(path, np.column_stack([t, s[:, :2]]), delimiter=",", header="time,x,y", comments="")
+    user = CsvTrajectory(path)
+    for ti in (0.0, 0.77, 1.9, 3.3, 4.0):
+        np.testing.assert_allclose(user(ti)[:2], traj(ti)[:2], atol=2e-5)
+        np.testing.assert_allclose(user(ti)[2:], traj(ti)[2:], atol=5e-4)
+    assert user(10.0)[:2] == pytest.approx(traj(4.0)[:2], abs=1e-9)
+
+
+@pytest.mark.parametrize("content, message", [
+    ("time,x,y\n0,1,2\n1,1,2\n1,1,2\n3,1,2\n4,1,2\n5,1,2\n", "increase strictly"),
+    ("time,x,y\n0,1,2\n1,a,2\n2,1,2\n3,1,2\n4,1,2\n5,1,2\n", "three numbers"),
+    ("time,x,y\n0,1,2\n1,1,2\n", "at least 6 rows"),
+    ("time,x,y\n0,1\n1,1\n2,1\n3,1\n4,1\n5,1\n", "three columns"),
+])
+def test_bad_csv(tmp_path, content, message):
+    path = tmp_path / "bad.csv"
+    path.write_text(content)
+    with pytest.raises(TrajectoryError, match=message):
+        CsvTrajectory(path)
+
+
+def test_missing_csv():
+    with pytest.raises(TrajectoryError, match="cannot be read"):
+        CsvTrajectory("/nonexistent/comb.csv")
