@@ -1,0 +1,18 @@
+"""Regenerate the stored reference run, on purpose only: ``python tests/make_reference.py``.
+
+Writes the default sit-to-stand's CSVs into ``tests/reference/``; ``test_reference.py``
+compares every later run against them column by column.
+"""
+from pathlib import Path
+
+import sts_pin
+from sts_pin.tables import FILES, write_csv
+
+HERE = Path(__file__).resolve().parent / "reference"
+
+if __name__ == "__main__":
+    tables = sts_pin.simulate().tables()
+    HERE.mkdir(exist_ok=True)
+    for key, (name, columns) in FILES.items():
+        write_csv(HERE / name, columns, getattr(tables, key))
+    print(f"wrote {HERE}")
