@@ -12,6 +12,7 @@ import numpy as np
 
 from .control.pid import JointPID
 from .models import ModelA, ModelV
+from .params import JOINTS
 
 
 class StateLayout:
@@ -121,7 +122,6 @@ class System:
 
     def worst_cushion(self, x: np.ndarray) -> tuple[str, str, float]:
         """(model name, joint, fraction) of the most deformed cushion."""
-        from .params import JOINTS
         qv, _, qa, _, _ = self._unpack(x)
         fv, fa = self.model_v.cushion.fraction(qv), self.model_a.cushion.fraction(qa)
         if fv.max() >= fa.max():
