@@ -22,7 +22,7 @@ import numpy as np
 
 from ..tables import Tables
 
-__all__ = ["animate", "plot_all", "joint_positions", "link_lengths"]
+__all__ = ["animate", "plot_all", "joint_positions", "link_lengths", "body_parameters"]
 
 
 def _as_tables(source: Any) -> Tables:
@@ -52,6 +52,37 @@ def _summary_get(summary: dict, *keys: str, default: Any = None) -> Any:
     return node
 
 
+def body_parameters(tables: Tables | None = None):
+    """The run's :class:`~sts_pin.params.BodyParameters`, read from
+    ``summary["parameters"]["body"]`` when present and valid, else thesis Table 1."""
+    from ..params import BodyParameters, Link
+    spec = _summary_get(tables.summary, "parameters", "body") if tables is not None else None
+    if isinstance(spec, dict):
+        try:
+            links = tuple(Link(name=l["name"], mass=float(l["mass"]), length=float(l["length"]),
+                               com_x=float(l["com_x"]), inertia=tuple(float(v) for v in l["inertia"]))
+                          for l in spec["links"])
+            extra = {k: float(spec[k]) for k in ("subject_mass", "gravity") if k in spec}
+            return BodyParameters(links=links, **extra)
+        except (KeyError, TypeError, ValueError):
+            pass
+    return BodyParameters()
+
+
+def model_v_limits(tables: Tables | None = None):
+    """Model-V's joint limits, from ``summary["parameters"]["model_v"]["limits"]`` when
+    present, else thesis Table 5."""
+    from ..params import TABLE5_MODEL_V, JointLimits
+    spec = _summary_get(tables.summary, "parameters", "model_v", "limits") if tables is not None else None
+    if isinstance(spec, dict):
+        try:
+            return JointLimits(tuple(spec["min_deg"]), tuple(spec["max_deg"]),
+                               tuple(spec["max_deformation_deg"]), spec.get("name", "model_v.limits"))
+        except (KeyError, TypeError, ValueError):
+            pass
+    return TABLE5_MODEL_V
+
+
 def link_lengths(body=None) -> dict[str, float]:
     """Length of each link, m (thesis Table 1 unless ``body`` is given)."""
     from ..params import BodyParameters
@@ -66,9 +97,9 @@ def joint_positions(tables: Tables, model: str = "A", body=None) -> dict[str, np
     ``heel`` (from ``summary["foot"]["heel_x_m"]``, default 0.16 m). ``model`` is ``"A"`` or
     ``"V"``. Planar forward kinematics of the relative D-H angles: the shank's absolute angle is
     θ_ankle, the thigh's θ_ankle + θ_knee, the HAT's θ_ankle + θ_knee + θ_hip (tests check it
-    against Pinocchio's).
+    against Pinocchio's). ``body`` defaults to the run's own (:func:`body_parameters`).
     """
-    lengths = link_lengths(body)
+    lengths = link_lengths(body or body_parameters(tables))
     n = len(tables.time)
     a = np.radians(tables.angles[f"ankle_{model}"])
     k = np.radians(tables.angles[f"knee_{model}"])

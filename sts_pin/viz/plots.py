@@ -24,7 +24,7 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Polygon, Rectangle
 
-from . import _as_tables, _summary_get, joint_positions
+from . import _as_tables, _summary_get, body_parameters, joint_positions, model_v_limits
 from ..tables import JOINTS, Tables
 
 #: Names of the figures :func:`plot_all` writes (without extension).
@@ -43,9 +43,9 @@ _JOINT_TEXT = {
               "counter-clockwise positive): 90° = shank vertical, > 90° dorsiflexion (knee ahead of "
               "the ankle). Torque > 0 = dorsiflexion, < 0 = plantar flexion (thesis §6.2)."),
     "knee": ("Knee angle θ_knee = thigh relative to shank: 0° = straight, negative = flexed "
-             "(−90° seated). Torque > 0 = extension, < 0 = flexion (thesis §6.2)."),
+             "(as when seated). Torque > 0 = extension, < 0 = flexion (thesis §6.2)."),
     "hip": ("Hip angle θ_hip = HAT relative to thigh: 0° = upright, positive = trunk flexed "
-            "forward (≈ 90° seated). Torque > 0 = flexion, < 0 = extension (thesis §6.2)."),
+            "forward (about 90°–110° seated). Torque > 0 = flexion, < 0 = extension (thesis §6.2)."),
 }
 _FIG_NO = {"ankle": 16, "knee": 17, "hip": 18}
 
@@ -92,20 +92,30 @@ def _peak_text(t: np.ndarray, y: np.ndarray) -> str:
 
 def joint_figure(tables: Tables, joint: str, limits=None) -> Figure:
     """Figure 16/17/18 analogue for ``joint``: angle (V, A), A − V, torque (PID, net)."""
-    from ..params import TABLE5_MODEL_V
-    limits = limits or TABLE5_MODEL_V
+    limits = limits or model_v_limits(tables)
     t = tables.time
     ev = _events(tables)
-    fig = Figure(figsize=(7.5, 7.4), layout="constrained")
-    fig.get_layout_engine().set(rect=(0, 0.07, 1, 0.93))
+    fig = Figure(figsize=(7.5, 7.8), layout="constrained")
+    fig.get_layout_engine().set(rect=(0, 0.09, 1, 0.91))
     ax_a, ax_e, ax_t = fig.subplots(3, 1, sharex=True, height_ratios=(3, 1.2, 3))
     v, a = tables.angles[f"{joint}_V"], tables.angles[f"{joint}_A"]
     ax_a.plot(t, v, color=_C_V, ls="--", lw=1.6, label="model-V")
     ax_a.plot(t, a, color=_C_A, lw=1.4, label="model-A")
     i = JOINTS.index(joint)
+    lo, hi = float(np.nanmin(np.r_[v, a])), float(np.nanmax(np.r_[v, a]))
+    span = max(hi - lo, 2.0)
+    shown, off = [], []
     for bound in (limits.min_deg[i], limits.max_deg[i]):
-        ax_a.axhline(bound, color="0.6", lw=0.7, ls=(0, (1, 2)))
-    ax_a.plot([], [], color="0.6", lw=0.7, ls=(0, (1, 2)), label="model-V limits (Table 5)")
+        if lo - 0.3 * span <= bound <= hi + 0.3 * span:  # only limits near the motion
+            ax_a.axhline(bound, color="0.55", lw=0.8, ls=(0, (1, 2)))
+            shown.append(bound)
+        else:
+            off.append(bound)
+    label = "model-V limit (Table 5)" + (f"; off-scale: {', '.join(f'{b:g}°' for b in off)}" if off else "")
+    ax_a.plot([], [], color="0.55", lw=0.8, ls=(0, (1, 2)), label=label)
+    ylo, yhi = min([lo] + shown), max([hi] + shown)
+    pad = 0.08 * max(yhi - ylo, 2.0)
+    ax_a.set_ylim(ylo - pad, yhi + pad)
     ax_a.set_ylabel(f"θ_{joint} (deg)")
     ax_a.set_title(f"(a) {joint} joint angle", loc="left", fontsize=10)
     ax_a.legend(fontsize=8, loc="best")
@@ -125,16 +135,16 @@ def joint_figure(tables: Tables, joint: str, limits=None) -> Figure:
     ax_t.set_ylabel(f"τ_{joint} (N m)")
     ax_t.set_xlabel("time (s)")
     ax_t.set_title(f"(b) {joint} joint torque of model-A", loc="left", fontsize=10)
-    ax_t.legend(fontsize=8, loc="upper right")
-    ax_t.text(0.01, 0.03, "PID: " + _peak_text(t, pid).replace("\n", "; "), transform=ax_t.transAxes,
-              fontsize=7.5, color=_C_PID, va="bottom")
+    ax_t.legend(fontsize=8, loc="best")
+    ax_t.set_title("PID: " + _peak_text(t, pid).replace("\n", "; ") + "\nnet: "
+                   + _peak_text(t, net).replace("\n", "; "), loc="right", fontsize=7, color="0.25")
     _mark_events(ax_t, ev)
     for ax in (ax_a, ax_e, ax_t):
         ax.grid(alpha=0.25)
     fig.suptitle(f"{joint.capitalize()} joint (cf. thesis Figure {_FIG_NO[joint]})", fontsize=11)
-    _caption(fig, _JOINT_TEXT[joint] + " Net = the torque acting on model-A's joint: PID torque plus "
-             "physiological damping and limit cushions. Model-A is the body, model-V the CNS's "
-             "internal model. Vertical lines: movement events.")
+    _caption(fig, _JOINT_TEXT[joint] + " Net = the torque acting on model-A's joint (eq 29-31): PID torque "
+             "− physiological damping R·ω_A + limit cushion. Model-A is the body, model-V the "
+             "CNS's internal model; the chain is the HAT on one leg. Vertical lines: events.")
     return fig
 
 
@@ -163,8 +173,10 @@ def com_figure(tables: Tables) -> Figure:
     ax.grid(alpha=0.25)
     ax.legend(fontsize=8, loc="lower left")
     ax.set_title("Centre-of-mass paths, sit to stand (circle: start, square: end)", fontsize=10)
+    err = np.hypot(c["com_a_x"] - c["comb_x"], c["com_a_y"] - c["comb_y"])
     _caption(fig, "COMB: desired path commanded to model-V's COM PD; COM-V / COM-A: whole-body "
-             "COM (four links, foot included) of model-V / model-A. " + _ORIENTATION +
+             "COM (four links, foot included) of model-V / model-A; max |COM-A − COMB| = "
+             f"{np.nanmax(err) * 1e3:.1f} mm (forces figure, panel d). " + _ORIENTATION +
              " The person moves from right (seated, behind the feet) to left (standing over the "
              "feet). Dotted line: ankle joint.")
     return fig
@@ -247,8 +259,8 @@ def forces_figure(tables: Tables) -> Figure:
     c = tables.com
     ev = _events(tables)
     summ = tables.summary
-    fig = Figure(figsize=(7.5, 9.0), layout="constrained")
-    fig.get_layout_engine().set(rect=(0, 0.06, 1, 0.94))
+    fig = Figure(figsize=(7.5, 9.2), layout="constrained")
+    fig.get_layout_engine().set(rect=(0, 0.065, 1, 0.935))
     ax_s, ax_g, ax_p, ax_e = fig.subplots(4, 1, sharex=True)
 
     seat_on = _summary_get(summ, "seat", "enabled", default=True)
@@ -260,8 +272,7 @@ def forces_figure(tables: Tables) -> Figure:
 
     ax_g.plot(t, c["grf_y"], color="0.1", lw=1.4, label="GRF y (vertical)")
     ax_g.plot(t, c["grf_x"], color="0.5", lw=1.2, ls="--", label="GRF x (posterior +)")
-    from ..params import BodyParameters
-    body = BodyParameters()
+    body = body_parameters(tables)
     weight = body.total_mass * body.gravity
     ax_g.axhline(weight, color="0.6", lw=0.7, ls=":")
     ax_g.annotate(f"body weight {weight:.0f} N", (t[0], weight), xytext=(2, 2),
