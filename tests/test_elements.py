@@ -121,3 +121,40 @@ def test_com_pd_pulls_toward_comb():
     f = pd.force(np.array([0.3, 0.7]), np.array([0.0, 0.1]), np.array([0.301, 0.699]), np.zeros(2))
     np.testing.assert_allclose(f, [1e6 * -0.001, 1e6 * 0.001 + 1e5 * 0.1])
     assert pd.static_sag(59.44 * 9.81) == pytest.approx(5.831064e-4)
+
+
+def test_model_a_net_torque_eq_29_to_31():
+    from sts_pin.body import Body
+    from sts_pin.models import ModelA
+    from sts_pin.params import ModelAParameters
+    model = ModelA(Body(), ModelAParameters(), seat=None)
+    tau_pid = np.array([10.0, 20.0, -30.0])
+    w = np.array([0.5, -1.0, 2.0])
+    # inside the model-A limits (eq 29 as read: τ_CR − R_phys ω_A)
+    q = np.radians([90.0, -60.0, 80.0])
+    np.testing.assert_allclose(model.net_torque(q, w, tau_pid),
+                               [10 - 2.0 * 0.5, 20 + 1.5 * 1.0, -30 - 3.0 * 2.0])
+    # hip 4° past its 130° maximum, moving in (eq 30): r = 0.5, f = 1/3
+    q = np.radians([90.0, -60.0, 134.0])
+    f = 1.0 / 3.0
+    assert model.net_torque(q, w, tau_pid)[2] == pytest.approx(-30 - 5 * f - 20 * f * 2.0 - 3.0 * 2.0)
+    # moving out of it: the R2 term drops (eq 30, ω < 0)
+    assert model.net_torque(q, -w, tau_pid)[2] == pytest.approx(-30 - 5 * f + 3.0 * 2.0)
+
+
+def test_model_v_torque_eq_16_and_44():
+    from sts_pin.body import Body
+    from sts_pin.models import ModelV
+    body = Body()
+    model = ModelV(body, ModelVParameters())
+    q = np.radians([88.0, -60.0, 80.0])  # inside the model-V limits
+    com, J = body.com_jacobian(q)
+    # COM-V held the static sag below COMB, at rest: the PD carries the weight exactly
+    weight = body.total_mass * 9.81
+    tau, force = model.torque(q, np.zeros(3), com + [0.0, weight / 1e6], np.zeros(2))
+    np.testing.assert_allclose(force, [0.0, weight], atol=1e-6)
+    np.testing.assert_allclose(tau, body.gravity_torque(q), atol=1e-6)
+    # moving with COMB at rest: −R_D J^T J ω from the PD's damping, −R3 ω from eq 16
+    w = np.array([0.1, -0.2, 0.3])
+    tau_w, _ = model.torque(q, w, com, np.zeros(2))
+    np.testing.assert_allclose(tau_w, -1e5 * J.T @ (J @ w) - np.array([70.0, 3.0, 5.0]) * w, rtol=1e-9)
