@@ -95,22 +95,18 @@ def joint_positions(tables: Tables, model: str = "A", body=None) -> dict[str, np
 
     Keys: ``toe`` (GTC, x = 0), ``ankle``, ``knee``, ``hip``, ``head`` (the HAT's far end) and
     ``heel`` (from ``summary["foot"]["heel_x_m"]``, default 0.16 m). ``model`` is ``"A"`` or
-    ``"V"``. Planar forward kinematics of the relative D-H angles: the shank's absolute angle is
-    θ_ankle, the thigh's θ_ankle + θ_knee, the HAT's θ_ankle + θ_knee + θ_hip (tests check it
-    against Pinocchio's). ``body`` defaults to the run's own (:func:`body_parameters`).
+    ``"V"``. Forward kinematics by Pinocchio (:meth:`sts_pin.body.Body.joint_points`);
+    ``body`` defaults to the run's own (:func:`body_parameters`).
     """
-    lengths = link_lengths(body or body_parameters(tables))
-    n = len(tables.time)
-    a = np.radians(tables.angles[f"ankle_{model}"])
-    k = np.radians(tables.angles[f"knee_{model}"])
-    h = np.radians(tables.angles[f"hip_{model}"])
-    toe = np.zeros((n, 2))
-    ankle = np.column_stack([np.full(n, lengths["foot"]), np.zeros(n)])
-    pts = {"toe": toe, "ankle": ankle}
-    prev = ankle
-    for name, link, phi in (("knee", "shank", a), ("hip", "thigh", a + k), ("head", "hat", a + k + h)):
-        prev = prev + lengths[link] * np.column_stack([np.cos(phi), np.sin(phi)])
-        pts[name] = prev
+    from ..body import Body  # forward kinematics by Pinocchio, on the viewer's own Data
+
+    chain = Body(body or body_parameters(tables))
+    q = np.radians(np.column_stack([tables.angles[f"{j}_{model}"] for j in ("ankle", "knee", "hip")]))
+    points = np.array([chain.joint_points(qk) for qk in q])  # N × (ankle, knee, hip, head) × 2
+    n = len(q)
+    pts = {"toe": np.zeros((n, 2))}
+    for i, name in enumerate(("ankle", "knee", "hip", "head")):
+        pts[name] = points[:, i]
     heel_x = float(_summary_get(tables.summary, "foot", "heel_x_m", default=0.16))
     pts["heel"] = np.column_stack([np.full(n, heel_x), np.zeros(n)])
     return pts
