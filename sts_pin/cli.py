@@ -8,6 +8,7 @@ from __future__ import annotations
 import argparse
 import ast
 import dataclasses
+import json
 import sys
 import time
 
@@ -49,8 +50,25 @@ def apply_override(config: SimulationConfig, assignment: str) -> SimulationConfi
     return replace(config, keys)
 
 
+def load_config(path: str) -> SimulationConfig:
+    """A config from a JSON file of parameters, or from a run's ``summary.json``."""
+    try:
+        with open(path) as f:
+            data = json.load(f)
+    except OSError as exc:
+        raise ParameterError(f"--config {path}: cannot be read ({exc.strerror})") from None
+    except json.JSONDecodeError as exc:
+        raise ParameterError(f"--config {path}: not valid JSON ({exc.msg}, line {exc.lineno})") from None
+    if isinstance(data, dict) and "parameters" in data:
+        data = data["parameters"]
+    try:
+        return SimulationConfig.from_dict(data)
+    except TypeError as exc:
+        raise ParameterError(f"--config {path}: {exc}") from None
+
+
 def config_from_args(args) -> SimulationConfig:
-    config = SimulationConfig()
+    config = load_config(args.config) if args.config else SimulationConfig()
     for assignment in args.set or []:
         config = apply_override(config, assignment)
     solver = config.solver
@@ -108,6 +126,8 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--trajectory", metavar="CSV", help="COMB from a time,x,y file (s, m)")
     sim.add_argument("--ankle-deg", type=float, default=None,
                      help="seated ankle angle that picks the initial posture (default 90)")
+    sim.add_argument("--config", metavar="JSON",
+                     help="start from these parameters (a JSON file, or a run's summary.json to repeat it)")
     sim.add_argument("--set", action="append", metavar="PATH=VALUE",
                      help="override any parameter, e.g. model_a.pid.kp='(5e4,4e4,3e4)' or body.hat.mass=50")
     sim.set_defaults(func=_simulate)

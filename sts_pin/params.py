@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import typing
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -327,6 +328,32 @@ class SimulationConfig:
 
     def to_dict(self) -> dict:
         return dataclasses.asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "SimulationConfig":
+        """The inverse of :meth:`to_dict` (e.g. ``summary.json["parameters"]``); validates."""
+        return _from_dict(cls, data)
+
+
+def _from_dict(cls, data):
+    if not isinstance(data, dict):
+        raise ParameterError(f"{cls.__name__}: expected a mapping, got {type(data).__name__}")
+    hints = typing.get_type_hints(cls)
+    known = {f.name for f in dataclasses.fields(cls)}
+    unknown = set(data) - known
+    if unknown:
+        raise ParameterError(f"{cls.__name__}: unknown parameter(s) {', '.join(sorted(unknown))}")
+    kwargs = {}
+    for name, value in data.items():
+        kind = hints[name]
+        if dataclasses.is_dataclass(kind):
+            value = _from_dict(kind, value)
+        elif name == "links":
+            value = tuple(_from_dict(Link, item) for item in value)
+        elif isinstance(value, list):
+            value = tuple(value)
+        kwargs[name] = value
+    return cls(**kwargs)
 
 
 def with_seat(config: SimulationConfig, enabled: bool) -> SimulationConfig:

@@ -105,3 +105,29 @@ def test_simulator_imports_no_plotting_or_viewer():
     code = "import sys, sts_pin; sts_pin.simulate; print('matplotlib' in sys.modules, 'meshcat' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.split() == ["False", "False"]
+
+
+def test_rerun_from_summary_json_repeats_the_run(out_dir, tmp_path):
+    again = tmp_path / "again"
+    assert cli.main(["simulate", "--out", str(again), "--config", str(out_dir / "summary.json")]) == 0
+    a = load_tables(out_dir).angles["knee_A"]
+    b = load_tables(again).angles["knee_A"]
+    np.testing.assert_array_equal(a, b)
+
+
+def test_config_file_with_a_changed_parameter(tmp_path, capsys):
+    import sts_pin
+    data = sts_pin.SimulationConfig().to_dict()
+    data["model_a"]["seat"]["enabled"] = False
+    path = tmp_path / "config.json"
+    path.write_text(json.dumps(data))
+    assert cli.config_from_args(cli.build_parser().parse_args(
+        ["simulate", "--out", "x", "--config", str(path)])).model_a.seat.enabled is False
+    data["model_a"]["pid"]["kp"] = [1.0, -1.0, 1.0]
+    path.write_text(json.dumps(data))
+    assert cli.main(["simulate", "--out", str(tmp_path / "never"), "--config", str(path)]) == 2
+    assert "model_a.pid.kp[knee]" in capsys.readouterr().err
+    path.write_text('{"model_a": {"nope": 1}}')
+    assert cli.main(["simulate", "--out", str(tmp_path / "never"), "--config", str(path)]) == 2
+    assert "unknown parameter(s) nope" in capsys.readouterr().err
+    assert not (tmp_path / "never").exists()
