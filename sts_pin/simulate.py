@@ -9,7 +9,6 @@ from scipy.integrate import solve_ivp
 
 from .body import Body
 from .control.pid import JointPID
-from .elements.cushion import DeformationLimitError
 from .elements.seat import Seat
 from .models import ModelA, ModelV
 from .params import JOINTS, ParameterError, SimulationConfig

@@ -1,5 +1,4 @@
 """Force elements and controllers at hand-computed points, edges included."""
-import math
 
 import numpy as np
 import pytest

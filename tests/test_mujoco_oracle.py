@@ -3,7 +3,6 @@ driven by the torques sts_pin recorded, moves the chain the same way."""
 import numpy as np
 import pytest
 
-import sts_pin
 from sts_pin.body import Body
 from sts_pin.params import BodyParameters
 

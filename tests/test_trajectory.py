@@ -8,7 +8,6 @@ from sts_pin.trajectory import CsvTrajectory, QuinticTrajectory, TrajectoryError
 
 def test_default_knots():
     traj = QuinticTrajectory()
-    p = TrajectoryParameters()
     assert traj(0.0) == (0.3516, 0.6466, 0.0, 0.0)
     x, y, vx, vy = traj(4.0)
     assert (x, y, vx, vy) == pytest.approx((0.0973, 0.9574, 0.0, 0.0))
