@@ -78,17 +78,16 @@ def build(config: SimulationConfig) -> tuple[System, InitialState]:
     check_reachable(body_v, grid, comb, lo_v - dmax, hi_v + dmax, seated.q)
 
     q0 = seated.q
-    model_a_cushion = ModelA(body_a, config.model_a, None).cushion
-    hold = body_a.gravity_torque(q0) - model_a_cushion.torque(q0, np.zeros(3))
-    seat_force, seat_height, seat = 0.0, None, None
+    model_a = ModelA(body_a, config.model_a, seat=None)
+    hold = body_a.gravity_torque(q0) - model_a.cushion.torque(q0, np.zeros(3))
+    seat_force, seat_height = 0.0, None
     hip, J = body_a.hip_jacobian(q0)
     if config.model_a.seat.enabled:
         jy = J[1]
         seat_force = max(0.0, float(jy @ hold) / float(jy @ jy))
         seat_height = float(hip[1] + seat_force / config.model_a.seat.stiffness)
-        seat = Seat(config.model_a.seat, seat_height)
+        model_a.seat = Seat(config.model_a.seat, seat_height)
         hold = hold - jy * seat_force
-    model_a = ModelA(body_a, config.model_a, seat)
     system = System(model_v, model_a, pid, trajectory)
     x0 = system.layout.pack({model_v.name: np.concatenate([q0, np.zeros(3)]),
                              model_a.name: np.concatenate([q0, np.zeros(3)]),

@@ -55,7 +55,13 @@ class Cushion:
         return f, df
 
     def torque(self, theta: np.ndarray, omega: np.ndarray) -> np.ndarray:
-        return self.torque_and_partials(theta, omega)[0]
+        """Cushion torque, N m (the right-hand side's path: no partials)."""
+        d = self.deformation(theta)
+        if not d.any():
+            return np.zeros_like(d)
+        f, _ = self.shape(np.abs(d) / self.max_deformation)
+        into = (d * omega >= 0.0) * self.damping  # R2 acts only while moving into the limit
+        return -self.stiffness * f * np.sign(d) - into * f * omega
 
     def torque_and_partials(self, theta: np.ndarray, omega: np.ndarray):
         """Cushion torque (N m) and its diagonal partials ∂τ/∂θ (N m/rad), ∂τ/∂ω (N m s/rad)."""
