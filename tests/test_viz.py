@@ -268,3 +268,18 @@ def test_animate_cli_serves_until_interrupted_then_stops_the_server(out_dir, sig
             proc.wait()
     with pytest.raises((urllib.error.URLError, ConnectionError)):
         urllib.request.urlopen(url, timeout=5)
+
+
+def test_joint_positions_at_hand_computed_postures(tables):
+    """Standing (90, 0, 0): a vertical chain above the ankle at x = 0.11 m; seated
+    (90, -90, 90): shank up, thigh back along +x, trunk up."""
+    from dataclasses import replace
+
+    from sts_pin.viz import joint_positions
+    angles = {"time": np.array([0.0, 1.0])}
+    for j, (stand, sit) in {"ankle": (90, 90), "knee": (0, -90), "hip": (0, 90)}.items():
+        angles[f"{j}_A"] = np.array([stand, sit], dtype=float)
+    pts = joint_positions(replace(tables, angles=angles), "A")
+    np.testing.assert_allclose(pts["knee"], [[0.11, 0.44], [0.11, 0.44]], atol=1e-12)
+    np.testing.assert_allclose(pts["hip"], [[0.11, 0.825], [0.495, 0.44]], atol=1e-12)
+    np.testing.assert_allclose(pts["head"], [[0.11, 1.655], [0.495, 1.27]], atol=1e-12)
