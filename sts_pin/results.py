@@ -14,8 +14,6 @@ import numpy as np
 from .params import JOINTS
 from .tables import FILES, Tables, write_csv
 
-UNLOADED_FORCE = 1.0
-"""Below this vertical ground load (N) the centre of pressure is undefined ("foot unloaded")."""
 
 
 @dataclass
@@ -128,58 +126,38 @@ def _jsonable(obj):
     return obj
 
 
-def intervals(time: np.ndarray, mask: np.ndarray) -> list[tuple[float, float]]:
-    """[start, end] times of each run of consecutive True samples."""
-    out = []
-    idx = np.flatnonzero(np.diff(np.concatenate([[0], mask.astype(int), [0]])))
-    for a, b in zip(idx[::2], idx[1::2]):
-        out.append((float(time[a]), float(time[b - 1])))
-    return out
+def label(system, init, sol, stats: dict, config) -> "Result":
+    """The labelled :class:`Result` of a solve: derived torques, forces and the summary."""
+    from .summary import UNLOADED_FORCE, build_summary
 
-
-def _peak(time, values, fn):
-    i = int(fn(values))
-    return {"value": float(values[i]), "time": float(time[i])}
-
-
-def sit_to_stand_events(time, com_a, com_a_vel, seat_force, angles_a, seat_enabled) -> dict:
-    """Movement onset, seat-off, end of rise, peak COM velocities and peak trunk flexion.
-
-    - onset: first sample where the COM-A speed exceeds 5 % of its peak;
-    - seat-off: first sample after onset with zero seat force (None without a seat or contact);
-    - end of rise: first sample after the peak vertical COM-A velocity where it falls below 5 %
-      of that peak;
-    - trunk flexion: HAT inclination from vertical, θ_ankle + θ_knee + θ_hip − 90°, positive
-      forward (the person faces −x).
-    """
-    speed = np.hypot(com_a_vel[:, 0], com_a_vel[:, 1])
-    onset_i = int(np.argmax(speed > 0.05 * speed.max())) if speed.max() > 0 else 0
-    seat_off = None
-    if seat_enabled and seat_force[0] > 0:
-        off = np.flatnonzero((seat_force <= 0) & (np.arange(len(time)) >= onset_i))
-        seat_off = float(time[off[0]]) if off.size else None
-    vy = com_a_vel[:, 1]
-    ipk = int(np.argmax(vy))
-    after = np.flatnonzero((vy < 0.05 * vy[ipk]) & (np.arange(len(time)) > ipk))
-    end_of_rise = float(time[after[0]]) if after.size else None
-    trunk = np.degrees(angles_a.sum(axis=1)) - 90.0
-    return {
-        "onset": float(time[onset_i]),
-        "seat_off": seat_off,
-        "end_of_rise": end_of_rise,
-        "peak_forward_com_velocity": {"value_m_s": float(-com_a_vel[:, 0].min()),
-                                      "time": float(time[int(np.argmin(com_a_vel[:, 0]))])},
-        "peak_vertical_com_velocity": {"value_m_s": float(vy[ipk]), "time": float(time[ipk])},
-        "peak_trunk_flexion": {"value_deg": float(trunk.max()), "time": float(time[int(np.argmax(trunk))])},
-    }
-
-
-def peak_torques(time, tau, subject_mass) -> dict:
-    out = {}
-    for i, j in enumerate(JOINTS):
-        hi, lo = _peak(time, tau[:, i], np.argmax), _peak(time, tau[:, i], np.argmin)
-        out[j] = {"max_N_m": hi["value"], "max_time": hi["time"],
-                  "max_N_m_per_kg": hi["value"] / subject_mass,
-                  "min_N_m": lo["value"], "min_time": lo["time"],
-                  "min_N_m_per_kg": lo["value"] / subject_mass}
-    return out
+    t = sol.t
+    X = sol.y.T
+    parts = system.unpack(sol.y)
+    qv, vv, qa, va, z = (parts[k].T for k in ("q_v", "v_v", "q_a", "v_a", "integral"))
+    mv, ma, pid = system.model_v, system.model_a, system.pid
+    n = t.size
+    tau_pid, tau_net = np.empty((n, 3)), np.empty((n, 3))
+    comb, com_v, com_a, com_a_vel, grf = (np.empty((n, 2)) for _ in range(5))
+    seat_force, moment = np.empty(n), np.empty(n)
+    for k in range(n):
+        c = system.trajectory(float(t[k]))
+        comb[k] = c[:2]
+        com_v[k] = mv.body.com(qv[k])
+        c_a, J_a = ma.body.com_jacobian(qa[k])
+        com_a[k], com_a_vel[k] = c_a, J_a @ va[k]
+        tau_pid[k] = pid.output(z[k], qv[k], vv[k], qa[k], va[k])
+        tau_net[k] = ma.net_torque(qa[k], va[k], tau_pid[k])
+        seat_force[k] = ma.seat_force(qa[k], va[k])[0]
+        acc = ma.acceleration(qa[k], va[k], tau_pid[k])
+        grf[k], moment[k] = ma.body.ground_reaction(qa[k], va[k], acc, seat_force[k])
+    loaded = grf[:, 1] >= UNLOADED_FORCE
+    cop_x = np.where(loaded, moment / np.where(loaded, grf[:, 1], 1.0), np.nan)
+    heel = ma.body.ankle_position[0] + config.foot.heel_behind_ankle
+    result = Result(
+        time=t, state_labels=list(system.layout.labels), states=X,
+        angles_v=qv, angles_a=qa, rates_v=vv, rates_a=va, tau_pid=tau_pid, tau_net=tau_net,
+        power_pid=tau_pid * va, power_net=tau_net * va, comb=comb, com_v=com_v, com_a=com_a,
+        com_a_vel=com_a_vel, seat_force=seat_force, grf=grf, cop_x=cop_x,
+        cushion_v=mv.cushion.fraction(qv), cushion_a=ma.cushion.fraction(qa))
+    result.summary = build_summary(result, init, stats, config, heel, loaded)
+    return result
