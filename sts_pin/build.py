@@ -7,6 +7,7 @@ import numpy as np
 
 from .body import Body
 from .control.pid import JointPID
+from .control.seat_plan import SeatPlan
 from .elements.seat import Seat
 from .models import ModelA, ModelV
 from .params import ParameterError, SimulationConfig
@@ -27,6 +28,8 @@ class InitialState:
     """Static sag of COM-V below COMB(t0), M g / C_P, m."""
     seat_force: float
     seat_height: float | None
+    seat_off_planned: float | None
+    """Planned seat-off time of the CNS (model_v.seat_plan), s; None without a plan."""
     hip_x: float
     """x of the hip joint centre at t0 (where the seat is), m."""
     static_torque: np.ndarray
@@ -37,7 +40,20 @@ class InitialState:
     """Largest |state derivative| at t0 (0 for a static start; not 0 when a K_I is 0)."""
 
 
-def build(config: SimulationConfig) -> tuple[System, InitialState]:
+def _seat_plan(config: SimulationConfig, trajectory, seat_height: float, seat_force: float):
+    """The CNS's seat-off plan (issue 7), or None when it is off."""
+    plan = config.model_v.seat_plan
+    if not plan.enabled:
+        return None
+    t_off = trajectory.t_start + plan.seat_off_fraction * (trajectory.t_end - trajectory.t_start)
+    if t_off - plan.unloading_duration < 0.0:
+        raise ParameterError(
+            f"model_v.seat_plan.unloading_duration must be <= the planned seat-off time "
+            f"{t_off:.3f} s (the start is static), got {plan.unloading_duration:g}")
+    return SeatPlan(plan, t_off, config.model_a.seat, seat_height, seat_force)
+
+
+def build(config: SimulationConfig, check_reachable_path: bool = True) -> tuple[System, InitialState]:
     """The system and its static initial state for ``config``."""
     trajectory = make_trajectory(config.trajectory, config.trajectory_csv)
     body_v, body_a = Body(config.body), Body(config.body)
@@ -65,7 +81,8 @@ def build(config: SimulationConfig) -> tuple[System, InitialState]:
     grid = output_grid(config)
     comb = trajectory.sample(grid)[:, :2]
     dmax = model_v.cushion.max_deformation
-    check_reachable(body_v, grid, comb, lo_v - dmax, hi_v + dmax, seated.q)
+    if check_reachable_path:  # the tuner skips it: an unreachable COMB stops the solve anyway
+        check_reachable(body_v, grid, comb, lo_v - dmax, hi_v + dmax, seated.q)
 
     q0 = seated.q
     model_a = ModelA(body_a, config.model_a, seat=None)
@@ -78,11 +95,13 @@ def build(config: SimulationConfig) -> tuple[System, InitialState]:
         seat_height = float(hip[1] + seat_force / config.model_a.seat.stiffness)
         model_a.seat = Seat(config.model_a.seat, seat_height)
         hold = hold - jy * seat_force
+        model_v.seat_plan = _seat_plan(config, trajectory, seat_height, seat_force)
     system = System(model_v, model_a, pid, trajectory)
     x0 = system.layout.pack({model_v.name: np.concatenate([q0, np.zeros(3)]),
                              model_a.name: np.concatenate([q0, np.zeros(3)]),
                              pid.name: pid.integral_for(hold)})
     start_acc = float(np.abs(system.rhs(0.0, x0)).max())
     system.n_rhs = 0
-    return system, InitialState(x0, q0, seated.residual, sag, seat_force, seat_height, float(hip[0]),
+    planned = model_v.seat_plan.seat_off_time if model_v.seat_plan is not None else None
+    return system, InitialState(x0, q0, seated.residual, sag, seat_force, seat_height, planned, float(hip[0]),
                                 hold, family, start_acc)

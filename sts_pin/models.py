@@ -19,8 +19,9 @@ _STATE_LABELS = tuple(f"q[{j}]" for j in JOINTS) + tuple(f"v[{j}]" for j in JOIN
 
 
 class ModelV:
-    """Virtual body: gravity, the COM PD (eq 44-45), learned damping R3 (eq 16) and the model-V
-    cushions (eq 17-20, Table 5). Inputs: COMB position and velocity. Outputs: θ_V, ω_V."""
+    """Virtual body: gravity, the COM PD (eq 44-45), learned damping R3 (eq 16), the model-V
+    cushions (eq 17-20, Table 5) and, while seated, the planned hip height (seat plan, issue 7).
+    Inputs: t, COMB position and velocity. Outputs: θ_V, ω_V."""
 
     name = "model_v"
     state_labels = _STATE_LABELS
@@ -32,18 +33,34 @@ class ModelV:
         self.learned_damping = np.array(params.learned_damping, dtype=float)
         self.cushion = Cushion(params.limits, params.cushion)
 
-    def torque(self, q, v, comb, comb_vel):
+    seat_plan = None
+    """:class:`~sts_pin.control.seat_plan.SeatPlan` placing the hip while seated (set by build)."""
+
+    def _hip_pd(self, q, v, t):
+        """(F in N, gain, J_hip,y) of the seat plan's hip PD, or None when it is off."""
+        plan = self.seat_plan
+        if plan is None or t >= plan.t_end:
+            return None
+        point, J = self.body.hip_jacobian(q)
+        jy = J[1]
+        force, gain = plan.force(t, point[1], jy @ v)
+        return force, gain, jy
+
+    def torque(self, q, v, comb, comb_vel, t=0.0):
         """Joint torques (N m) acting on model-V, and the PD force T_d (N)."""
         com, J = self.body.com_jacobian(q)
         force = self.pd.force(comb, comb_vel, com, J @ v)
         tau = J.T @ force - self.learned_damping * v + self.cushion.torque(q, v)
+        hip = self._hip_pd(q, v, t)
+        if hip is not None:
+            tau = tau + hip[2] * hip[0]
         return tau, force
 
-    def acceleration(self, q, v, comb, comb_vel) -> np.ndarray:
-        tau, _ = self.torque(q, v, comb, comb_vel)
+    def acceleration(self, q, v, comb, comb_vel, t=0.0) -> np.ndarray:
+        tau, _ = self.torque(q, v, comb, comb_vel, t)
         return self.body.aba(q, v, tau)
 
-    def acceleration_partials(self, q, v, comb, comb_vel):
+    def acceleration_partials(self, q, v, comb, comb_vel, t=0.0):
         """(∂q̈/∂q, ∂q̈/∂v) of model-V."""
         body = self.body
         com, J = body.com_jacobian(q)
@@ -54,6 +71,15 @@ class ModelV:
         dforce_dq = -kp * J - kd * body.com_velocity_dq(q, v)
         dtau_dq = body.com_force_dq(q, force) + J.T @ dforce_dq + np.diag(dc_dq)
         dtau_dv = -kd * (J.T @ J) + np.diag(dc_dv - self.learned_damping)
+        hip = self._hip_pd(q, v, t)
+        if hip is not None:
+            f, gain, jy = hip
+            plan = self.seat_plan
+            tau = tau + jy * f
+            dvy_dq = body.hip_velocity_dq(q, v)[1]
+            df_dq = -gain * (plan.stiffness * jy + plan.damping * dvy_dq)
+            dtau_dq = dtau_dq + body.hip_force_dq(q, np.array([0.0, f])) + np.outer(jy, df_dq)
+            dtau_dv = dtau_dv - gain * plan.damping * np.outer(jy, jy)
         da_dq, da_dv, minv = body.aba_derivatives(q, v, tau)
         return da_dq + minv @ dtau_dq, da_dv + minv @ dtau_dv
 

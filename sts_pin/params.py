@@ -159,6 +159,39 @@ class CushionParameters:
 
 
 @dataclass(frozen=True)
+class SeatPlanParameters:
+    """The CNS's planned seat-off (issue 7; not in the thesis): while seated, model-V places its
+    hip height with a second PD along a planned unloading profile (:mod:`sts_pin.control.seat_plan`)."""
+
+    enabled: bool = True
+    """Plan the seat-off (used only when the seat is on); off gives the core's seat-off by drift."""
+    seat_off_fraction: float = 0.15
+    """Planned seat-off as a fraction of ``trajectory.duration`` after ``trajectory.start_time``,
+    dimensionless (0.15 ≈ 0.97 s, where the default path left the seat before the plan existed)."""
+    unloading_duration: float = 0.4
+    """Time over which the planned seat load falls from its t0 share to 0, ending at seat-off, s."""
+    lift_speed: float = 0.1
+    """Speed at which the planned hip rises after seat-off, m/s."""
+    lift_ramp: float = 0.05
+    """Time to reach ``lift_speed`` after seat-off (constant acceleration; C¹ target), s."""
+    release_duration: float = 0.2
+    """Time after seat-off over which the hip PD's gain falls smoothly from 1 to 0, s."""
+    stiffness: float = 1e6
+    """Hip PD stiffness, N/m (default: C_P of the COM PD, §6.1)."""
+    damping: float = 1e5
+    """Hip PD damping, N s/m (default: R_D of the COM PD, §6.1)."""
+
+    def __post_init__(self) -> None:
+        if not (isinstance(self.seat_off_fraction, (int, float)) and 0.0 < self.seat_off_fraction < 1.0):
+            raise ParameterError(
+                f"model_v.seat_plan.seat_off_fraction must be in (0, 1), got {self.seat_off_fraction!r}")
+        for name in ("unloading_duration", "lift_ramp", "release_duration", "stiffness"):
+            _positive(f"model_v.seat_plan.{name}", getattr(self, name))
+        _non_negative("model_v.seat_plan.lift_speed", self.lift_speed)
+        _non_negative("model_v.seat_plan.damping", self.damping)
+
+
+@dataclass(frozen=True)
 class ModelVParameters:
     """The virtual body (CNS) of thesis §4.6, §5.2: COM PD, learned damping, model-V limits."""
 
@@ -170,6 +203,7 @@ class ModelVParameters:
     """R3 of (ankle, knee, hip), N m s/rad (eq 16, §6.1)."""
     limits: JointLimits = TABLE5_MODEL_V
     cushion: CushionParameters = CushionParameters()
+    seat_plan: SeatPlanParameters = SeatPlanParameters()
 
     def __post_init__(self) -> None:
         _non_negative("model_v.com_stiffness", self.com_stiffness)

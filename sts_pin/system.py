@@ -78,7 +78,7 @@ class System:
         self.n_rhs += 1
         qv, vv, qa, va, z = self._unpack(x)
         comb, comb_vel = self._comb(t)
-        av = self.model_v.acceleration(qv, vv, comb, comb_vel)
+        av = self.model_v.acceleration(qv, vv, comb, comb_vel, t)
         tau_pid = self.pid.output(z, qv, vv, qa, va)
         aa = self.model_a.acceleration(qa, va, tau_pid)
         dx = np.empty(self.layout.size)
@@ -96,7 +96,7 @@ class System:
         comb, comb_vel = self._comb(t)
         pid = self.pid
         tau_pid = pid.output(z, qv, vv, qa, va)
-        dv_dq, dv_dv = self.model_v.acceleration_partials(qv, vv, comb, comb_vel)
+        dv_dq, dv_dv = self.model_v.acceleration_partials(qv, vv, comb, comb_vel, t)
         da_dq, da_dv, minv = self.model_a.acceleration_partials(qa, va, tau_pid)
         vq, vv_, aq, av, zs = self._vq, self._vv, self._aq, self._av, self._z
         jac = np.zeros((self.layout.size, self.layout.size))

@@ -60,6 +60,9 @@ CASES = {
     # off the seat, cushion recovering (ω < 0), model-A hip in its own cushion
     "free_hip_cushion": ([92.0, -20.0, 40.0], [91.0, -22.0, 133.0],
                          [-0.2, 0.6, -0.5], [-0.1, 0.7, 0.4], 2.5),
+    # seated, mid-unloading: model-V's hip PD of the seat plan pulls on a displaced hip
+    "seat_plan_unloading": ([90.5, -82.0, 109.0], [90.3, -82.5, 109.5],
+                            [0.1, -0.3, 0.4], [0.12, -0.28, 0.35], 0.8),
     # the seated start
     "seated": None,
 }
@@ -77,6 +80,9 @@ def test_analytic_jacobian_matches_finite_differences(built, case):
     J_fd = fd_jacobian(lambda y: system.rhs(t, y), x, h=1e-7)
     scale = np.abs(J_fd).max(axis=1, keepdims=True) + 1.0
     np.testing.assert_allclose(J / scale, J_fd / scale, atol=2e-6)
+    if case == "seat_plan_unloading":
+        plan = system.model_v.seat_plan
+        assert plan.target(t)[1] > 0 and plan.target(t)[2] == 1.0  # hip target rising, PD on
     if case == "cushion_and_seat":
         qa_hip = system.model_a.body.hip_jacobian(x[system.layout.slices["model_a"]][:3])[0]
         assert qa_hip[1] < system.model_a.seat.height  # the seat really is pressed

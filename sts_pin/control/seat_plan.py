@@ -1,0 +1,129 @@
+"""The CNS's planned seat-off: model-V places its hip height while seated (not in the thesis).
+
+A CNS that knows its chair plans when the load leaves it (issue 7; DESIGN.md §3). While seated,
+model-V's hip joint centre follows a planned height with a second PD (vertical, at the hip,
+generalized force ``J_hipᵀ F``):
+
+    F = g(t) [k (y_p − y_hip) + c (ẏ_p − ẏ_hip)]
+
+With the COM PD (two coordinates) this fixes all three joints, so model-V cannot drift along its
+posture family and model-A, which follows it, unloads the seat as planned. The planned height is
+
+    y_p(t) = h − δ_p(t) + λ(t − t_off)
+
+- unloading: the planned seat force F_p(t) = F0 (1 − s((t − t_u) / T_u)) falls from the t0 share
+  F0 to 0 by the quintic smoothstep s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ over T_u, ending at the planned
+  seat-off t_off. The planned compression δ_p is what makes the seat (stiffness k_s, damping c_s;
+  F = k_s δ + c_s δ̇) give exactly F_p: the solution of c_s δ̇ + k_s δ = F_p, δ(t_u) = F0 / k_s,
+
+      δ_p = (F0 / k_s) (1 − Q(τ)) + (F0 / k_s) Q(0) e^{−(t − t_u)/τ_s},
+      Q = Σ_{n=0..5} (−τ_s / T_u)ⁿ s⁽ⁿ⁾(τ),   τ_s = c_s / k_s,
+
+  and δ_p(t_off) e^{−(t − t_off)/τ_s} after t_off (F_p = 0). Without the damper term a soft seat
+  would lose contact early, since it cannot recover as fast as the hip is lifted;
+- lift: from t_off the hip rises at ``lift_speed``, reached after ``lift_ramp`` (C¹), so the hip
+  crosses the seat surface at a time set by the plan and not by the seat's stiffness;
+- release: the gain g falls from 1 to 0 by the same smoothstep over ``release_duration`` after
+  t_off; afterwards model-V is the thesis's again (COM PD only).
+
+In a static posture the hip PD carries no force (three coordinates, three joints: the only
+static balance is the COM PD holding the weight), so at t0 the plan changes nothing: the seat's
+share of the weight is still the least-squares one (:mod:`sts_pin.build`).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.polynomial import polynomial as P
+
+from ..params import SeatParameters, SeatPlanParameters
+
+_S = np.array([0.0, 0.0, 0.0, 10.0, -15.0, 6.0])  # s(τ), increasing powers
+
+
+def smoothstep(tau: float) -> tuple[float, float]:
+    """Quintic smoothstep s(τ) clamped to [0, 1] and ds/dτ (0 outside (0, 1))."""
+    if tau <= 0.0:
+        return 0.0, 0.0
+    if tau >= 1.0:
+        return 1.0, 0.0
+    t2 = tau * tau
+    return t2 * tau * (10.0 - 15.0 * tau + 6.0 * t2), 30.0 * t2 * (1.0 - tau) ** 2
+
+
+class SeatPlan:
+    """Planned hip height of model-V while seated, and the PD that places it."""
+
+    def __init__(self, params: SeatPlanParameters, seat_off_time: float, seat: SeatParameters,
+                 seat_height: float, seat_load: float):
+        self.stiffness = params.stiffness
+        self.damping = params.damping
+        self.seat_off_time = seat_off_time
+        """Planned seat-off t_off, s."""
+        self.seat_height = seat_height
+        self.compression = seat_load / seat.stiffness
+        """Seat compression at t0, F0 / k_s, m."""
+        self.unloading = params.unloading_duration
+        self._tau_s = seat.damping / seat.stiffness
+        r = self._tau_s / self.unloading
+        q, d = np.zeros(6), _S.copy()
+        for n in range(6):
+            q[: d.size] += (-r) ** n * d
+            d = P.polyder(d) if d.size > 1 else np.zeros(1)
+        self._q = q
+        self._dq = P.polyder(q)
+        self._decay0 = self.compression * q[0]
+        self._off = self._compression_at(seat_off_time)
+        self.lift_speed = params.lift_speed
+        self.lift_ramp = params.lift_ramp
+        self.release = params.release_duration
+        self.t_end = seat_off_time + params.release_duration
+        """After this the hip PD is off."""
+
+    def _compression_at(self, t: float) -> tuple[float, float]:
+        """Planned seat compression δ_p (m) and its rate (m/s) at time t."""
+        t_u = self.seat_off_time - self.unloading
+        if t <= t_u:
+            return self.compression, 0.0
+        tau_s = self._tau_s
+        if t <= self.seat_off_time:
+            tau = (t - t_u) / self.unloading
+            delta = self.compression * (1.0 - P.polyval(tau, self._q))
+            rate = -self.compression * P.polyval(tau, self._dq) / self.unloading
+            if tau_s > 0.0:
+                e = math.exp(-(t - t_u) / tau_s)
+                delta += self._decay0 * e
+                rate -= self._decay0 * e / tau_s
+            return delta, rate
+        if tau_s == 0.0:
+            return 0.0, 0.0
+        e = math.exp(-(t - self.seat_off_time) / tau_s)
+        return self._off[0] * e, -self._off[0] * e / tau_s
+
+    def target(self, t: float) -> tuple[float, float, float]:
+        """(y_p in m, ẏ_p in m/s, gain g) at time t; g = 0 once released."""
+        if t >= self.t_end:
+            return 0.0, 0.0, 0.0
+        delta, rate = self._compression_at(t)
+        y = self.seat_height - delta
+        vy = -rate
+        gain = 1.0
+        dt = t - self.seat_off_time
+        if dt > 0.0:
+            ramp, v = self.lift_ramp, self.lift_speed
+            if dt < ramp:
+                y += 0.5 * v * dt * dt / ramp
+                vy += v * dt / ramp
+            else:
+                y += v * (dt - 0.5 * ramp)
+                vy += v
+            gain = 1.0 - smoothstep(dt / self.release)[0]
+        return y, vy, gain
+
+    def force(self, t: float, y: float, vy: float) -> tuple[float, float]:
+        """Vertical hip force on model-V (N) and the gain g (its partials are −g k, −g c)."""
+        yp, vp, gain = self.target(t)
+        if gain == 0.0:
+            return 0.0, 0.0
+        return gain * (self.stiffness * (yp - y) + self.damping * (vp - vy)), gain
