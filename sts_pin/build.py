@@ -40,7 +40,8 @@ class InitialState:
     """Largest |state derivative| at t0 (0 for a static start; not 0 when a K_I is 0)."""
 
 
-def _seat_plan(config: SimulationConfig, trajectory, seat_height: float, seat_force: float):
+def _seat_plan(config: SimulationConfig, trajectory, seat_height: float, seat_force: float,
+               hip_jy: np.ndarray):
     """The CNS's seat-off plan (issue 7), or None when it is off."""
     plan = config.model_v.seat_plan
     if not plan.enabled:
@@ -50,7 +51,9 @@ def _seat_plan(config: SimulationConfig, trajectory, seat_height: float, seat_fo
         raise ParameterError(
             f"model_v.seat_plan.unloading_duration must be <= the planned seat-off time "
             f"{t_off:.3f} s (the start is static), got {plan.unloading_duration:g}")
-    return SeatPlan(plan, t_off, config.model_a.seat, seat_height, seat_force)
+    kp = np.array(config.model_a.pid.kp)
+    compliance = float(np.sum(hip_jy ** 2 / kp)) if np.all(kp > 0) else 0.0
+    return SeatPlan(plan, t_off, config.model_a.seat, seat_height, seat_force, compliance)
 
 
 def build(config: SimulationConfig, check_reachable_path: bool = True) -> tuple[System, InitialState]:
@@ -95,7 +98,7 @@ def build(config: SimulationConfig, check_reachable_path: bool = True) -> tuple[
         seat_height = float(hip[1] + seat_force / config.model_a.seat.stiffness)
         model_a.seat = Seat(config.model_a.seat, seat_height)
         hold = hold - jy * seat_force
-        model_v.seat_plan = _seat_plan(config, trajectory, seat_height, seat_force)
+        model_v.seat_plan = _seat_plan(config, trajectory, seat_height, seat_force, jy)
     system = System(model_v, model_a, pid, trajectory)
     x0 = system.layout.pack({model_v.name: np.concatenate([q0, np.zeros(3)]),
                              model_a.name: np.concatenate([q0, np.zeros(3)]),

@@ -172,10 +172,14 @@ class SeatPlanParameters:
     """Time over which the planned seat load falls from its t0 share to 0, ending at seat-off, s."""
     lift_speed: float = 0.1
     """Speed at which the planned hip rises after seat-off, m/s."""
-    lift_ramp: float = 0.05
+    lift_ramp: float = 0.1
     """Time to reach ``lift_speed`` after seat-off (constant acceleration; C¹ target), s."""
     release_duration: float = 0.2
     """Time after seat-off over which the hip PD's gain falls smoothly from 1 to 0, s."""
+    sag_compensation: float = 0.5
+    """Fraction of model-A's static sag c_A (F0 − F_p) under the load the legs take over (c_A from
+    the PID gains, Table 6) by which the planned hip is raised, dimensionless in [0, 1.5]; it makes
+    model-A's seat force follow the plan whatever the seat's stiffness (a learned value)."""
     stiffness: float = 1e6
     """Hip PD stiffness, N/m (default: C_P of the COM PD, §6.1)."""
     damping: float = 1e5
@@ -188,6 +192,9 @@ class SeatPlanParameters:
         for name in ("unloading_duration", "lift_ramp", "release_duration", "stiffness"):
             _positive(f"model_v.seat_plan.{name}", getattr(self, name))
         _non_negative("model_v.seat_plan.lift_speed", self.lift_speed)
+        if not (isinstance(self.sag_compensation, (int, float)) and 0.0 <= self.sag_compensation <= 1.5):
+            raise ParameterError(f"model_v.seat_plan.sag_compensation must be in [0, 1.5], "
+                                 f"got {self.sag_compensation!r}")
         _non_negative("model_v.seat_plan.damping", self.damping)
 
 
@@ -306,14 +313,34 @@ class InitialPosture:
 
 @dataclass(frozen=True)
 class FootParameters:
-    """Support polygon used to flag the centre of pressure (DESIGN.md §2)."""
+    """The real foot under the thesis's welded one: support for the centre-of-pressure check
+    (DESIGN.md §2, issue 7). GTC stays the world origin (x = 0); the toe lies ahead of it (x < 0).
+
+    Anthropometry for the thesis's subject (Table 1 gives only the 0.11 m GTC-ankle link): its
+    stature is about 1.72 m (ankle to head top 0.44 + 0.385 + 0.83 m, Table 1, plus an ankle
+    height of 0.039 H, Winter 2009 Table 4.1); Winter's foot length is 0.152 H = 0.262 m. The heel
+    lies 0.05 m behind the ankle (the calcaneus origin of the OpenSim gait2392 foot, Delp et al.
+    1990, 0.049 m for a 1.8 m subject), which puts GTC, 0.11 m ahead of the ankle, under the
+    metatarsal heads and the toe tip 0.10 m ahead of GTC.
+    """
 
     heel_behind_ankle: float = 0.05
-    """Distance of the heel behind the ankle joint along +x, m; the foot runs from GTC (x = 0) to
-    ankle x + this."""
+    """Distance of the heel behind the ankle joint along +x, m."""
+    length: float = 0.262
+    """Heel-to-toe length of the foot, m (0.152 × stature, Winter 2009 Table 4.1)."""
+    cop_margin: float = 0.01
+    """The centre of pressure must stay this far inside heel and toe while the foot is loaded, m."""
 
     def __post_init__(self) -> None:
         _non_negative("foot.heel_behind_ankle", self.heel_behind_ankle)
+        _positive("foot.length", self.length)
+        _non_negative("foot.cop_margin", self.cop_margin)
+        if self.length <= self.heel_behind_ankle:
+            raise ParameterError(f"foot.length must be > foot.heel_behind_ankle "
+                                 f"({self.heel_behind_ankle:g} m), got {self.length:g}")
+        if 2.0 * self.cop_margin >= self.length:
+            raise ParameterError(f"foot.cop_margin must be < half of foot.length "
+                                 f"({self.length / 2:g} m), got {self.cop_margin:g}")
 
 
 METHODS = ("LSODA", "BDF", "Radau", "RK45", "RK23", "DOP853")

@@ -12,8 +12,6 @@ UNLOADED_FORCE = 1.0
 def build_summary(r, init, stats, config: SimulationConfig, heel: float, loaded) -> dict:
     t = r.time
     mass = config.body.subject_mass
-    outside_behind = loaded & (r.cop_x > heel)
-    outside_ahead = loaded & (r.cop_x < 0.0)
     track = np.degrees(np.abs(r.angles_v - r.angles_a)).max(axis=0)
     com_err = np.hypot(*(r.com_a - r.comb).T)
     deg = np.degrees
@@ -32,15 +30,7 @@ def build_summary(r, init, stats, config: SimulationConfig, heel: float, loaded)
             "model_a": dict(zip(JOINTS, r.cushion_a.max(axis=0).tolist()))},
         "events": sit_to_stand_events(t, r.com_a, r.com_a_vel, r.seat_force, r.angles_a,
                                       config.model_a.seat.enabled),
-        "centre_of_pressure": {
-            "foot_toe_x_m": 0.0, "foot_heel_x_m": heel,
-            "behind_heel_intervals": intervals(t, outside_behind),
-            "ahead_of_toe_intervals": intervals(t, outside_ahead),
-            "unloaded_intervals": intervals(t, ~loaded),
-            "max_cop_x_m": float(np.nanmax(r.cop_x)) if loaded.any() else None,
-            "min_cop_x_m": float(np.nanmin(r.cop_x)) if loaded.any() else None,
-            "note": "the thesis's foot is welded to the ground; a real foot would tip whenever the "
-                    "centre of pressure leaves [toe, heel]"},
+        "centre_of_pressure": _balance(t, r.cop_x, r.grf[:, 1], config.foot, config.body.link("foot").length),
         "initial": {
             "posture_deg": dict(zip(JOINTS, deg(init.q).tolist())),
             "ik_residual_m": init.ik_residual,
@@ -52,12 +42,17 @@ def build_summary(r, init, stats, config: SimulationConfig, heel: float, loaded)
                                    "highest_ankle": dict(zip(JOINTS, deg(hi_v).tolist()))}},
         "final_posture_deg": dict(zip(JOINTS, deg(r.angles_a[-1]).tolist())),
         "seat": {"enabled": config.model_a.seat.enabled, "height_m": init.seat_height,
-                 "x_m": init.hip_x},
-        "foot": {"toe_x_m": 0.0, "ankle_x_m": config.body.link("foot").length, "heel_x_m": heel},
+                 "x_m": init.hip_x, "seat_off_planned_s": init.seat_off_planned},
+        "foot": {"toe_x_m": heel - config.foot.length, "ankle_x_m": config.body.link("foot").length, "heel_x_m": heel},
         "solver": stats,
         "parameters": config.to_dict(),
     }
 
+
+
+def _balance(*args):
+    from .balance import centre_of_pressure
+    return centre_of_pressure(*args)
 
 
 def intervals(time: np.ndarray, mask: np.ndarray) -> list[tuple[float, float]]:

@@ -43,7 +43,7 @@ def test_full_precision(out_dir):
 def test_summary_json_is_valid(out_dir):
     s = json.loads((out_dir / "summary.json").read_text())
     assert s["seat"]["enabled"] is True and s["seat"]["height_m"] > 0.4
-    assert s["foot"] == {"toe_x_m": 0.0, "ankle_x_m": 0.11, "heel_x_m": 0.16}
+    assert s["foot"] == pytest.approx({"toe_x_m": 0.16 - 0.262, "ankle_x_m": 0.11, "heel_x_m": 0.16})
     assert s["solver"]["method"] == "LSODA"
 
 

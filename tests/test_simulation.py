@@ -76,7 +76,10 @@ def test_inverse_dynamics_reproduces_the_net_torques(run):
     t = run.time
     acc = np.gradient(run.rates_a, t, axis=0)
     worst = 0.0
+    seat_off = run.summary["events"]["seat_off"]
     for k in range(5, len(t) - 5, 7):
+        if seat_off is not None and abs(t[k] - seat_off) < 0.06:
+            continue  # the contact lets go within ~30 ms: 10 ms differences do not resolve it
         q, v = run.angles_a[k], run.rates_a[k]
         tau = run.tau_net[k].copy()
         if run.seat_force[k]:

@@ -9,7 +9,7 @@ generalized force ``J_hipᵀ F``):
 With the COM PD (two coordinates) this fixes all three joints, so model-V cannot drift along its
 posture family and model-A, which follows it, unloads the seat as planned. The planned height is
 
-    y_p(t) = h − δ_p(t) + λ(t − t_off)
+    y_p(t) = h − δ_p(t) + σ c_A (F0 − F_p(t)) + λ(t − t_off)
 
 - unloading: the planned seat force F_p(t) = F0 (1 − s((t − t_u) / T_u)) falls from the t0 share
   F0 to 0 by the quintic smoothstep s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ over T_u, ending at the planned
@@ -21,6 +21,11 @@ posture family and model-A, which follows it, unloads the seat as planned. The p
 
   and δ_p(t_off) e^{−(t − t_off)/τ_s} after t_off (F_p = 0). Without the damper term a soft seat
   would lose contact early, since it cannot recover as fast as the hip is lifted;
+- sag: as the seat unloads, the legs take the load and model-A, held by its PIDs, sags below
+  model-V by about c_A (F0 − F) at the hip, c_A = Σ J_hip,y² / K_P (its static compliance, from
+  the CNS's own gains, Table 6). The plan raises model-V's hip by a learned fraction of that
+  (``sag_compensation``; the integral action and the moving COMB make the real sag smaller than
+  the static one), so model-A's seat force follows F_p whatever the seat's stiffness;
 - lift: from t_off the hip rises at ``lift_speed``, reached after ``lift_ramp`` (C¹), so the hip
   crosses the seat surface at a time set by the plan and not by the seat's stiffness;
 - release: the gain g falls from 1 to 0 by the same smoothstep over ``release_duration`` after
@@ -56,7 +61,7 @@ class SeatPlan:
     """Planned hip height of model-V while seated, and the PD that places it."""
 
     def __init__(self, params: SeatPlanParameters, seat_off_time: float, seat: SeatParameters,
-                 seat_height: float, seat_load: float):
+                 seat_height: float, seat_load: float, compliance: float = 0.0):
         self.stiffness = params.stiffness
         self.damping = params.damping
         self.seat_off_time = seat_off_time
@@ -65,6 +70,9 @@ class SeatPlan:
         self.compression = seat_load / seat.stiffness
         """Seat compression at t0, F0 / k_s, m."""
         self.unloading = params.unloading_duration
+        self.load = seat_load
+        self.compliance = compliance * params.sag_compensation
+        """c_A, model-A's static hip compliance under its PIDs, m/N."""
         self._tau_s = seat.damping / seat.stiffness
         r = self._tau_s / self.unloading
         q, d = np.zeros(6), _S.copy()
@@ -106,8 +114,9 @@ class SeatPlan:
         if t >= self.t_end:
             return 0.0, 0.0, 0.0
         delta, rate = self._compression_at(t)
-        y = self.seat_height - delta
-        vy = -rate
+        s, ds = smoothstep((t - self.seat_off_time + self.unloading) / self.unloading)
+        y = self.seat_height - delta + self.compliance * self.load * s
+        vy = -rate + self.compliance * self.load * ds / self.unloading
         gain = 1.0
         dt = t - self.seat_off_time
         if dt > 0.0:
