@@ -285,6 +285,14 @@ class TrajectoryParameters:
     """Fractions of ``duration`` over which x moves, dimensionless."""
     y_window: tuple[float, float] = (0.1, 1.0)
     """Fractions of ``duration`` over which y moves, dimensionless."""
+    shape: str = "quintic"
+    """``"quintic"``: the core's minimum-jerk quintic per axis (the path of every earlier result);
+    ``"knots"``: a monotone C¹ cubic through ``x_knots``/``y_knots`` (issue 7, learned by ``sts-pin tune``)."""
+    x_knots: tuple[float, ...] = ()
+    """For ``shape="knots"``: progress of x from start (0) to end (1) at equally spaced times inside
+    ``x_window``, dimensionless, non-decreasing in [0, 1] (empty: a smooth S)."""
+    y_knots: tuple[float, ...] = ()
+    """As ``x_knots``, for y inside ``y_window``."""
 
     def __post_init__(self) -> None:
         for name, point in (("trajectory.start", self.start), ("trajectory.end", self.end)):
@@ -298,6 +306,15 @@ class TrajectoryParameters:
                              ("trajectory.y_window", self.y_window)):
             if not (0.0 <= a < b <= 1.0):
                 raise ParameterError(f"{name} must satisfy 0 <= start < end <= 1, got ({a}, {b})")
+        if self.shape not in ("quintic", "knots"):
+            raise ParameterError(f"trajectory.shape must be 'quintic' or 'knots', got {self.shape!r}")
+        for name, knots in (("trajectory.x_knots", self.x_knots), ("trajectory.y_knots", self.y_knots)):
+            previous = 0.0
+            for i, value in enumerate(knots):
+                if not (isinstance(value, (int, float)) and previous <= value <= 1.0):
+                    raise ParameterError(f"{name}[{i}] must be in [{previous:g}, 1] (progress is "
+                                         f"non-decreasing from 0 to 1), got {value!r}")
+                previous = value
 
 
 @dataclass(frozen=True)

@@ -71,23 +71,44 @@ def posture_family(body: Body, target: np.ndarray, lower: np.ndarray, upper: np.
     return ends[0], ends[1]
 
 
+def _projected_gauss_newton(body: Body, target: np.ndarray, q: np.ndarray, lower: np.ndarray,
+                            upper: np.ndarray, iterations: int = 30) -> np.ndarray:
+    """Least-norm Gauss-Newton on the COM with an active set: a joint at a bound whose step
+    would leave it is frozen and the step recomputed on the others."""
+    for _ in range(iterations):
+        com, J = body.com_jacobian(q)
+        r = target - com
+        if r @ r < 1e-20:
+            break
+        free = np.ones(3, dtype=bool)
+        step = np.zeros(3)
+        for _ in range(3):
+            step[:] = 0.0
+            step[free] = np.linalg.lstsq(J[:, free], r, rcond=None)[0]
+            trial = q + step
+            blocked = free & (((trial < lower) & (q <= lower + 1e-12)) | ((trial > upper) & (q >= upper - 1e-12)))
+            if not blocked.any() or blocked.sum() == free.sum():
+                break
+            free &= ~blocked
+        new = np.clip(q + step, lower, upper)
+        if np.array_equal(new, q):
+            break
+        q = new
+    return q
+
+
 def check_reachable(body: Body, times: np.ndarray, targets: np.ndarray, lower: np.ndarray,
                     upper: np.ndarray, q_start: np.ndarray, tol: float = 1e-4) -> None:
     """Raise :class:`UnreachableError` at the first target no posture within bounds reaches.
 
-    Projected Gauss-Newton, warm-started from the previous sample; bounded least squares when it
-    stalls.
+    Active-set projected Gauss-Newton, warm-started from the previous sample (a few Jacobians per
+    sample); bounded least squares only to confirm a target that it does not reach.
     """
     q = np.clip(q_start, lower, upper)
     for t, target in zip(times, targets):
-        for _ in range(20):
-            com, J = body.com_jacobian(q)
-            r = target - com
-            if r @ r < 1e-16:
-                break
-            q = np.clip(q + J.T @ np.linalg.solve(J @ J.T, r), lower, upper)
+        q = _projected_gauss_newton(body, target, q, lower, upper)
         err = float(np.linalg.norm(target - body.com(q)))
-        if err > 1e-8:
+        if err > tol:
             sol = least_squares(lambda qq: body.com(qq) - target, np.clip(q, lower + 1e-9, upper - 1e-9),
                                 jac=lambda qq: body.com_jacobian(qq)[1], bounds=(lower, upper))
             q = sol.x

@@ -4,7 +4,8 @@ Soni & Vaz's piecewise polynomials are not published in the thesis, so the defau
 piecewise quintic (DESIGN.md §3): each axis moves rest-to-rest, with the minimum-jerk quintic
 s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ (C², zero velocity and acceleration at both knots), between knots that
 are all parameters (:class:`~sts_pin.params.TrajectoryParameters`). A user CSV of ``time,x,y``
-is interpolated by a C² quintic spline instead, whose derivative gives the COMB velocity that
+is interpolated by a C² quintic spline instead (and :class:`KnotTrajectory`, ``shape="knots"``,
+is the few-knot monotone path that ``sts-pin tune`` learns), whose derivative gives the COMB velocity that
 eq 45 needs; outside the file's time range COMB holds its first/last value.
 """
 from __future__ import annotations
@@ -13,7 +14,9 @@ import csv
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import make_interp_spline
+from bisect import bisect_right
+
+from scipy.interpolate import CubicHermiteSpline, PchipInterpolator, make_interp_spline
 
 from .params import ParameterError, TrajectoryParameters
 
@@ -53,6 +56,54 @@ class QuinticTrajectory:
 
     def sample(self, t: np.ndarray) -> np.ndarray:
         """(x, y, ẋ, ẏ) at each time, N×4."""
+        return np.array([self(float(ti)) for ti in np.atleast_1d(t)])
+
+
+class KnotTrajectory:
+    """COMB with a few knots per axis (issue 7): monotone, C¹, at rest at both ends.
+
+    Each axis runs from ``start`` to ``end`` inside its window; in between it passes the progress
+    values ``x_knots``/``y_knots`` (fractions of the way, non-decreasing) at equally spaced times.
+    The slopes at the knots are PCHIP's (Fritsch-Carlson, so the path never overshoots and stays
+    monotone) and zero at both ends; the cubic Hermite pieces are C¹, which is what eq 45 needs
+    (COMB and its velocity). With no knots it is the cubic smoothstep 3τ² − 2τ³.
+    """
+
+    def __init__(self, params: TrajectoryParameters):
+        p = params
+        self.params = p
+        self._axes = []
+        for axis, window, knots in ((0, p.x_window, p.x_knots), (1, p.y_window, p.y_knots)):
+            t0 = p.start_time + window[0] * p.duration
+            t1 = p.start_time + window[1] * p.duration
+            tau = np.linspace(0.0, 1.0, len(knots) + 2)
+            prog = np.concatenate([[0.0], np.asarray(knots, dtype=float), [1.0]])
+            slope = PchipInterpolator(tau, prog).derivative()(tau) if len(knots) else np.zeros(2)
+            slope[0] = slope[-1] = 0.0
+            poly = CubicHermiteSpline(tau, prog, slope)
+            times = list(t0 + tau * (t1 - t0))
+            coeffs = [tuple(poly.c[:, i]) for i in range(poly.c.shape[1])]
+            self._axes.append((times, coeffs, t1 - t0, p.start[axis], p.end[axis] - p.start[axis]))
+        self.t_start = p.start_time
+        self.t_end = p.start_time + p.duration
+
+    def __call__(self, t: float) -> tuple[float, float, float, float]:
+        """(x, y, ẋ, ẏ) at time t (s; m, m/s). Scalar fast path for the right-hand side."""
+        out = [0.0, 0.0, 0.0, 0.0]
+        for axis, (times, coeffs, span, a, delta) in enumerate(self._axes):
+            if t <= times[0]:
+                out[axis] = a
+            elif t >= times[-1]:
+                out[axis] = a + delta
+            else:
+                i = bisect_right(times, t) - 1
+                c3, c2, c1, c0 = coeffs[i]
+                u = (t - times[i]) / span  # in units of the window's τ
+                out[axis] = a + delta * (((c3 * u + c2) * u + c1) * u + c0)
+                out[axis + 2] = delta * ((3.0 * c3 * u + 2.0 * c2) * u + c1) / span
+        return out[0], out[1], out[2], out[3]
+
+    def sample(self, t: np.ndarray) -> np.ndarray:
         return np.array([self(float(ti)) for ti in np.atleast_1d(t)])
 
 
@@ -101,4 +152,6 @@ class CsvTrajectory:
 
 
 def make_trajectory(params: TrajectoryParameters, csv_path: str | None = None):
-    return CsvTrajectory(csv_path) if csv_path else QuinticTrajectory(params)
+    if csv_path:
+        return CsvTrajectory(csv_path)
+    return KnotTrajectory(params) if params.shape == "knots" else QuinticTrajectory(params)
