@@ -56,8 +56,12 @@ def _seat_plan(config: SimulationConfig, trajectory, seat_height: float, seat_fo
     return SeatPlan(plan, t_off, config.model_a.seat, seat_height, seat_force, compliance)
 
 
-def build(config: SimulationConfig, check_reachable_path: bool = True) -> tuple[System, InitialState]:
-    """The system and its static initial state for ``config``."""
+def build(config: SimulationConfig, checks: bool = True) -> tuple[System, InitialState]:
+    """The system and its static initial state for ``config``.
+
+    ``checks=False`` (the tuner) skips the COMB reachability check and the posture-family report:
+    an unreachable COMB stops the solve at a cushion's maximum deformation anyway.
+    """
     trajectory = make_trajectory(config.trajectory, config.trajectory_csv)
     body_v, body_a = Body(config.body), Body(config.body)
     model_v = ModelV(body_v, config.model_v)
@@ -79,12 +83,12 @@ def build(config: SimulationConfig, check_reachable_path: bool = True) -> tuple[
         raise ParameterError(
             f"initial.ankle_deg = {config.initial.ankle_deg:g}: no seated posture within the model-V "
             f"limits puts the COM on COMB(t0) (closest {seated.residual * 1e3:.1f} mm)")
-    family = posture_family(body_v, target, lo_v, hi_v, seated)
+    family = posture_family(body_v, target, lo_v, hi_v, seated) if checks else (seated.q, seated.q)
 
-    grid = output_grid(config)
-    comb = trajectory.sample(grid)[:, :2]
-    dmax = model_v.cushion.max_deformation
-    if check_reachable_path:  # the tuner skips it: an unreachable COMB stops the solve anyway
+    if checks:
+        grid = output_grid(config)
+        comb = trajectory.sample(grid)[:, :2]
+        dmax = model_v.cushion.max_deformation
         check_reachable(body_v, grid, comb, lo_v - dmax, hi_v + dmax, seated.q)
 
     q0 = seated.q

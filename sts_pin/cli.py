@@ -137,6 +137,8 @@ def build_parser() -> argparse.ArgumentParser:
         register = None
     if register is not None:
         register(sub)
+    from .tune import register as register_tune
+    register_tune(sub)
     return parser
 
 

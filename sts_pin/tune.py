@@ -1,0 +1,418 @@
+"""``sts-pin tune --out DIR``: CNS learning of a sit-to-stand a person could perform (issue 7).
+
+The thesis chose its CNS parameters "after performing several progressive simulations ...
+analogous to the progressive learning process which the CNS would have performed" (§6.1). Here
+the learning is CMA-ES (Hansen's ``cma`` package, as SCONE uses for the same kind of problem)
+over bounded decision variables (:func:`variables`): the COMB shape (axis windows and two
+monotone knots per axis, :class:`~sts_pin.trajectory.KnotTrajectory`; thesis endpoints fixed), the
+planned seat-off (time, unloading duration, sag compensation), the CNS's own parameters (C_P,
+R_D, R3) and the seated ankle angle within its posture family; optionally the duration
+(``--free-duration``, [1.5, 3.3] s) and the seated COMB start x (``--free-start``: feet placed
+back, [0.25, start] m). Every variable is scaled to [0, 1] for the optimizer (log scale for
+gains).
+
+Objective (minimised) = effort + penalties. Effort is the time mean of Σ_j (τ_net,j / m)² over the
+run, (N m/kg)², m the subject's mass. Penalties, each 0 when its constraint holds:
+
+- CoP: 10 per cm of the worst CoP excess beyond [toe + margin, heel − margin] while loaded,
+  plus 10 per cm·s of its time integral; a pulling ground: 10 per 100 N of its largest pull;
+- cushions: 100 per 10 % of deformation beyond 90 % of the maximum (any joint, either model);
+- COM tracking: 100 per cm beyond 2 cm; joint tracking: 10 per degree beyond 1/3/4° (§6.2);
+- upright, static end: 10 per degree of final joint angle beyond 8° from (90, 0, 0)°, and 10
+  per cm/s of final COM-A speed beyond 1 cm/s;
+- seat-off: 10 per 5 % of the movement outside 25-50 % of it (Scarborough et al. 2007: 30-45 %);
+- a failed run (cushion at its maximum, solver failure, bad parameters) scores 1000 plus up to
+  1000 more the earlier it fails.
+
+A motion is *feasible* when every penalty is 0. One evaluation is one whole run, built without
+the reachability check and posture-family report (:func:`sts_pin.build.build` ``checks=False``).
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import dataclasses
+import json
+import math
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .params import JOINTS, ParameterError, SimulationConfig
+
+THESIS_TRACKING_DEG = np.array([1.0, 3.0, 4.0])  # §6.2
+FAILED = 1000.0
+
+
+@dataclass(frozen=True)
+class Variable:
+    """One bounded decision variable of the tuner."""
+
+    name: str
+    lower: float
+    upper: float
+    log: bool = False
+    doc: str = ""
+
+    def value(self, u: float) -> float:
+        u = min(max(float(u), 0.0), 1.0)
+        if self.log:
+            return math.exp(math.log(self.lower) + u * (math.log(self.upper) - math.log(self.lower)))
+        return self.lower + u * (self.upper - self.lower)
+
+    def unit(self, value: float) -> float:
+        value = min(max(float(value), self.lower), self.upper)
+        if self.log:
+            return (math.log(value) - math.log(self.lower)) / (math.log(self.upper) - math.log(self.lower))
+        return (value - self.lower) / (self.upper - self.lower)
+
+
+def variables(base: SimulationConfig, free_duration: bool = False, free_start: bool = False) -> list[Variable]:
+    """The decision variables, bounded around ``base`` (its model-V ankle limits bound the seated ankle)."""
+    r3 = base.model_v.learned_damping
+    lim = base.model_v.limits
+    out = [
+        Variable("trajectory.x_window[0]", 0.0, 0.3, doc="start of the x motion, fraction of the duration"),
+        Variable("trajectory.x_window[1]", 0.4, 1.0, doc="end of the x motion, fraction"),
+        Variable("trajectory.y_window[0]", 0.0, 0.5, doc="start of the y motion, fraction"),
+        Variable("trajectory.y_window[1]", 0.6, 1.0, doc="end of the y motion, fraction"),
+        Variable("x_knot_a", 0.0, 1.0, doc="x progress at 1/3 of its window"),
+        Variable("x_knot_b", 0.0, 1.0, doc="share of the rest of x done by 2/3 of its window"),
+        Variable("y_knot_a", 0.0, 1.0, doc="y progress at 1/3 of its window"),
+        Variable("y_knot_b", 0.0, 1.0, doc="share of the rest of y done by 2/3 of its window"),
+        Variable("model_v.seat_plan.seat_off_fraction", 0.2, 0.55, doc="planned seat-off, fraction"),
+        Variable("model_v.seat_plan.unloading_duration", 0.15, 0.8, doc="planned unloading, s"),
+        Variable("model_v.seat_plan.sag_compensation", 0.0, 1.0, doc="sag compensation"),
+        Variable("model_v.com_stiffness", 3e5, 3e6, log=True, doc="C_P, N/m"),
+        Variable("model_v.com_damping", 3e4, 3e5, log=True, doc="R_D, N s/m"),
+    ]
+    for j, value in zip(JOINTS, r3):
+        out.append(Variable(f"model_v.learned_damping[{j}]", max(value, 0.1) / 4, max(value, 0.1) * 4,
+                            log=True, doc=f"R3 {j}, N m s/rad"))
+    out.append(Variable("initial.ankle_deg", lim.min_deg[0], lim.max_deg[0], doc="seated ankle, deg"))
+    if free_duration:
+        out.append(Variable("trajectory.duration", 1.5, 3.3, doc="movement duration, s"))
+    if free_start:
+        out.append(Variable("trajectory.start[0]", 0.25, base.trajectory.start[0],
+                            doc="seated COMB x (feet placed back), m"))
+    return out
+
+
+def _knots(a: float, b: float) -> tuple[float, float]:
+    return (a, a + (1.0 - a) * b)
+
+
+def decode(u: np.ndarray, base: SimulationConfig, spec: list[Variable]) -> SimulationConfig:
+    """The config a point ``u`` in [0, 1]ⁿ stands for."""
+    v = {var.name: var.value(x) for var, x in zip(spec, u)}
+    tr, mv = base.trajectory, base.model_v
+    tr = dataclasses.replace(
+        tr, shape="knots",
+        x_window=(v["trajectory.x_window[0]"], v["trajectory.x_window[1]"]),
+        y_window=(v["trajectory.y_window[0]"], v["trajectory.y_window[1]"]),
+        x_knots=_knots(v["x_knot_a"], v["x_knot_b"]), y_knots=_knots(v["y_knot_a"], v["y_knot_b"]),
+        duration=v.get("trajectory.duration", tr.duration),
+        start=(v.get("trajectory.start[0]", tr.start[0]), tr.start[1]))
+    plan = dataclasses.replace(
+        mv.seat_plan, seat_off_fraction=v["model_v.seat_plan.seat_off_fraction"],
+        unloading_duration=v["model_v.seat_plan.unloading_duration"],
+        sag_compensation=v["model_v.seat_plan.sag_compensation"])
+    mv = dataclasses.replace(mv, com_stiffness=v["model_v.com_stiffness"], com_damping=v["model_v.com_damping"],
+                             learned_damping=tuple(v[f"model_v.learned_damping[{j}]"] for j in JOINTS),
+                             seat_plan=plan)
+    initial = dataclasses.replace(base.initial, ankle_deg=v["initial.ankle_deg"])
+    return base.replace(trajectory=tr, model_v=mv, initial=initial)
+
+
+def encode(base: SimulationConfig, spec: list[Variable]) -> np.ndarray:
+    """The start point: ``base`` itself, its COMB as a two-knot version of the minimum-jerk S."""
+    tr, mv = base.trajectory, base.model_v
+    s13, s23 = 10 / 27 - 15 / 81 + 6 / 243, 80 / 27 - 240 / 81 + 192 / 243  # minimum-jerk at 1/3, 2/3
+    kx = tr.x_knots if tr.shape == "knots" and len(tr.x_knots) == 2 else (s13, s23)
+    ky = tr.y_knots if tr.shape == "knots" and len(tr.y_knots) == 2 else (s13, s23)
+    v = {"trajectory.x_window[0]": tr.x_window[0], "trajectory.x_window[1]": tr.x_window[1],
+         "trajectory.y_window[0]": tr.y_window[0], "trajectory.y_window[1]": tr.y_window[1],
+         "x_knot_a": kx[0], "x_knot_b": (kx[1] - kx[0]) / max(1e-9, 1.0 - kx[0]),
+         "y_knot_a": ky[0], "y_knot_b": (ky[1] - ky[0]) / max(1e-9, 1.0 - ky[0]),
+         "model_v.seat_plan.seat_off_fraction": mv.seat_plan.seat_off_fraction,
+         "model_v.seat_plan.unloading_duration": mv.seat_plan.unloading_duration,
+         "model_v.seat_plan.sag_compensation": mv.seat_plan.sag_compensation,
+         "model_v.com_stiffness": mv.com_stiffness, "model_v.com_damping": mv.com_damping,
+         "initial.ankle_deg": base.initial.ankle_deg, "trajectory.duration": tr.duration,
+         "trajectory.start[0]": tr.start[0]}
+    for j, value in zip(JOINTS, mv.learned_damping):
+        v[f"model_v.learned_damping[{j}]"] = value
+    return np.array([var.unit(v[var.name]) for var in spec])
+
+
+def score(result, config: SimulationConfig) -> dict:
+    """Effort, each penalty and the verdict of one run (see the module docstring)."""
+    from .balance import cop_excess, foot_bounds
+    from .summary import UNLOADED_FORCE
+
+    t = result.time
+    mass = config.body.subject_mass
+    span = t[-1] - t[0]
+    effort = float(np.trapezoid(((result.tau_net / mass) ** 2).sum(axis=1), t) / span)
+    toe, heel = foot_bounds(config.foot, config.body.link("foot").length)
+    loaded = result.grf[:, 1] >= UNLOADED_FORCE
+    excess = cop_excess(result.cop_x, loaded, toe, heel, config.foot.cop_margin)
+    pull = float(max(0.0, -result.grf[:, 1].min() - UNLOADED_FORCE))
+    cushion = float(max(result.cushion_v.max(), result.cushion_a.max()))
+    com_err = float(np.hypot(*(result.com_a - result.comb).T).max())
+    track = np.degrees(np.abs(result.angles_v - result.angles_a)).max(axis=0)
+    final = np.degrees(result.angles_a[-1])
+    end_speed = float(np.hypot(*result.com_a_vel[-1]))
+    seat_off = result.summary["events"]["seat_off"]
+    tr = config.trajectory
+    frac = None if seat_off is None else (seat_off - tr.start_time) / tr.duration
+    p = {
+        "cop": 10.0 * excess.max() / 0.01 + 10.0 * np.trapezoid(excess, t) / 0.01,
+        "pulling_ground": 10.0 * pull / 100.0,
+        "cushion": 100.0 * max(0.0, cushion - 0.9) / 0.1,
+        "com_tracking": 100.0 * max(0.0, com_err - 0.02) / 0.01,
+        "joint_tracking": 10.0 * float(np.maximum(0.0, track - THESIS_TRACKING_DEG).sum()),
+        "upright_end": 10.0 * float(np.maximum(0.0, np.abs(final - [90.0, 0.0, 0.0]) - 8.0).sum())
+        + 10.0 * max(0.0, end_speed - 0.01) / 0.01,
+        "seat_off": 0.0 if not config.model_a.seat.enabled else
+        (10.0 * 20.0 if frac is None else 10.0 * max(0.0, 0.25 - frac, frac - 0.5) / 0.05),
+    }
+    penalty = float(sum(p.values()))
+    return {"objective": effort + penalty, "effort": effort, "penalty": penalty,
+            "penalties": {k: float(v) for k, v in p.items()}, "max_cop_excess_m": float(excess.max()),
+            "max_ground_pull_N": pull, "max_cushion_fraction": cushion, "max_com_error_m": com_err,
+            "seat_off_fraction": frac, "feasible": penalty == 0.0, "failed": None}
+
+
+def evaluate(config: SimulationConfig) -> dict:
+    """One whole run scored; failures score :data:`FAILED` plus how early they fail."""
+    from .build import build
+    from .results import label
+    from .solve import SimulationError, solve
+
+    try:
+        system, init = build(config, checks=False)
+        sol, stats = solve(system, init.x, config)
+        return score(label(system, init, sol, stats, config), config)
+    except (ParameterError, SimulationError) as exc:
+        t_fail = getattr(exc, "time", 0.0)
+        objective = FAILED + FAILED * (1.0 - t_fail / config.solver.t_end)
+        return {"objective": objective, "effort": None, "penalty": None, "penalties": {},
+                "max_cop_excess_m": None, "max_ground_pull_N": None, "max_cushion_fraction": None,
+                "max_com_error_m": None, "seat_off_fraction": None, "feasible": False,
+                "failed": str(exc)}
+
+
+def _evaluate_point(job):
+    u, base, spec = job
+    try:
+        config = decode(u, base, spec)
+    except ParameterError as exc:
+        return {"objective": 2 * FAILED, "feasible": False, "failed": str(exc), "max_cop_excess_m": None,
+                "effort": None}
+    return evaluate(config)
+
+
+@dataclass
+class TuneResult:
+    best: SimulationConfig
+    best_score: dict
+    history: list[dict]
+    """Every evaluation: its point, objective, worst CoP excess, feasibility."""
+    wall_seconds: float
+    evaluations: int
+    spec: list[Variable]
+
+
+def tune(base: SimulationConfig, budget: int = 240, workers: int = 1, seed: int = 1,
+         free_duration: bool = False, free_start: bool = False, sigma: float = 0.25,
+         popsize: int | None = None, progress: bool = True) -> TuneResult:
+    """CMA-ES over :func:`variables` from ``base``; ``budget`` evaluations in whole generations."""
+    import cma
+    from tqdm import tqdm
+
+    if budget < 2:
+        raise ParameterError(f"--budget must be >= 2 evaluations, got {budget}")
+    if workers < 1:
+        raise ParameterError(f"--workers must be >= 1, got {workers}")
+    if seed < 1:
+        raise ParameterError(f"--seed must be >= 1 (cma treats 0 as 'random'), got {seed}")
+    spec = variables(base, free_duration, free_start)
+    x0 = encode(base, spec)
+    lam = popsize or (4 + int(3 * math.log(len(spec))))
+    lam = max(2, min(lam, budget))
+    generations = budget // lam
+    es = cma.CMAEvolutionStrategy(x0, sigma, {"bounds": [0.0, 1.0], "seed": seed, "popsize": lam,
+                                              "verbose": -9, "maxfevals": generations * lam + 1})
+    history: list[dict] = []
+    best_u, best = x0, None
+    start = time.perf_counter()
+    pool = None
+    if workers > 1:
+        import multiprocessing
+        pool = multiprocessing.get_context("fork").Pool(workers)
+    try:
+        with tqdm(total=generations * lam, desc="sts-pin tune", unit="run", disable=not progress,
+                  file=sys.stderr) as bar:
+            for _ in range(generations):
+                points = es.ask()
+                jobs = [(np.asarray(u), base, spec) for u in points]
+                scores = []
+                it = pool.imap(_evaluate_point, jobs) if pool else map(_evaluate_point, jobs)
+                for s in it:
+                    scores.append(s)
+                    bar.update(1)
+                es.tell(points, [s["objective"] for s in scores])
+                for u, s in zip(points, scores):
+                    history.append({"evaluation": len(history) + 1, "u": np.asarray(u).tolist(), **s})
+                    if best is None or s["objective"] < best["objective"]:
+                        best, best_u = s, np.asarray(u)
+                bar.set_postfix(best=f"{best['objective']:.3g}")
+    finally:
+        if pool:
+            pool.close()
+            pool.join()
+    return TuneResult(decode(best_u, base, spec), best, history, time.perf_counter() - start,
+                      len(history), spec)
+
+
+# ---- output ----------------------------------------------------------------------------------
+
+def write_outputs(out: Path, base: SimulationConfig, result: TuneResult, settings: dict) -> dict:
+    """Best config, its run, the evaluation log, convergence and before/after figures."""
+    from .results import _jsonable
+    from .simulate import simulate
+
+    out.mkdir(parents=True, exist_ok=True)
+    tuned = simulate(result.best)
+    tuned.write(out / "run")
+    (out / "best_config.json").write_text(json.dumps(_jsonable(result.best.to_dict()), indent=2) + "\n")
+    with open(out / "evaluations.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["evaluation", "objective", "effort", "max_cop_excess_m", "feasible", "failed"]
+                   + [v.name for v in result.spec])
+        for h in result.history:
+            w.writerow([h["evaluation"], h["objective"], h.get("effort"), h.get("max_cop_excess_m"),
+                        h["feasible"], h.get("failed") or ""]
+                       + [v.value(x) for v, x in zip(result.spec, h["u"])])
+    try:
+        before = simulate(base)
+    except Exception as exc:  # the base may itself be infeasible to run; say so in the figure
+        before, note = None, str(exc)
+    else:
+        note = None
+    _plot_convergence(out / "convergence.png", result.history)
+    _plot_before_after(out / "before_after.png", before, tuned, base, result.best, note)
+    cop = tuned.summary["centre_of_pressure"]
+    report = {**settings, "evaluations": result.evaluations, "wall_seconds": result.wall_seconds,
+              "seconds_per_evaluation": result.wall_seconds / max(1, result.evaluations),
+              "best_objective": result.best_score["objective"], "best_score": result.best_score,
+              "feasible": bool(cop["feasible"]) and bool(result.best_score["feasible"]),
+              "variables": {v.name: v.value(x) for v, x in zip(result.spec, encode(result.best, result.spec))},
+              "bounds": {v.name: [v.lower, v.upper] for v in result.spec}}
+    (out / "tune.json").write_text(json.dumps(_jsonable(report), indent=2) + "\n")
+    return report
+
+
+def _plot_convergence(path: Path, history: list[dict]) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    n = np.array([h["evaluation"] for h in history])
+    obj = np.array([h["objective"] for h in history])
+    cop = np.array([np.nan if h.get("max_cop_excess_m") is None else h["max_cop_excess_m"] for h in history])
+    fig, (a, b) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    a.semilogy(n, obj, ".", color="0.6", ms=3, label="each run")
+    a.semilogy(n, np.minimum.accumulate(obj), "k-", label="best so far")
+    a.set_ylabel("objective (effort + penalties)")
+    a.legend()
+    b.plot(n, cop * 100, ".", color="tab:red", ms=3, label="worst CoP excess of each run")
+    best_i = np.array([int(np.argmin(obj[: k + 1])) for k in range(len(obj))])
+    b.plot(n, cop[best_i] * 100, "k-", label="of the best run so far")
+    b.set_ylabel("worst CoP excess (cm)")
+    b.set_xlabel("evaluation")
+    b.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _plot_before_after(path: Path, before, tuned, base, best, note) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from .balance import foot_bounds
+
+    fig, axes = plt.subplots(4, 1, figsize=(8, 10), sharex=True)
+    runs = [(before, base, "before (start config)", "tab:gray"), (tuned, best, "tuned", "tab:blue")]
+    for run, config, name, color in runs:
+        if run is None:
+            continue
+        toe, heel = foot_bounds(config.foot, config.body.link("foot").length)
+        axes[0].plot(run.time, run.cop_x, color=color, label=name)
+        for i, j in enumerate(JOINTS):
+            axes[i + 1].plot(run.time, run.tau_net[:, i], color=color, label=name)
+    m = best.foot.cop_margin
+    toe, heel = foot_bounds(best.foot, best.body.link("foot").length)
+    axes[0].axhspan(toe, heel, color="green", alpha=0.08, label="foot (toe to heel)")
+    axes[0].axhline(heel - m, color="green", ls="--", lw=0.8, label=f"heel, toe with {m * 100:g} cm margin")
+    axes[0].axhline(toe + m, color="green", ls="--", lw=0.8)
+    axes[0].set_ylabel("CoP x (m, + posterior)")
+    axes[0].legend(fontsize=8)
+    if note:
+        axes[0].set_title(f"start config did not run: {note[:90]}", fontsize=8)
+    for i, j in enumerate(JOINTS):
+        axes[i + 1].set_ylabel(f"{j} net torque (N m)")
+        axes[i + 1].axhline(0, color="0.8", lw=0.6)
+    axes[1].legend(fontsize=8)
+    axes[-1].set_xlabel("time (s)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+# ---- command line ----------------------------------------------------------------------------
+
+def _run(args) -> int:
+    from .cli import apply_override, load_config
+
+    base = load_config(args.config) if args.config else SimulationConfig()
+    for assignment in args.set or []:
+        base = apply_override(base, assignment)
+    settings = {"budget": args.budget, "workers": args.workers, "seed": args.seed,
+                "free_duration": args.free_duration, "free_start": args.free_start,
+                "sigma": args.sigma, "config": args.config, "set": args.set or []}
+    result = tune(base, budget=args.budget, workers=args.workers, seed=args.seed,
+                  free_duration=args.free_duration, free_start=args.free_start, sigma=args.sigma,
+                  popsize=args.popsize, progress=not args.no_progress)
+    report = write_outputs(Path(args.out), base, result, settings)
+    s = result.best_score
+    print(f"wrote {args.out}/ ({result.evaluations} runs in {result.wall_seconds:.1f} s, "
+          f"{report['seconds_per_evaluation']:.3f} s each)")
+    excess = s.get("max_cop_excess_m")
+    print(f"  best objective {s['objective']:.4g} (effort {s.get('effort')}, penalty {s.get('penalty')}); "
+          f"worst CoP excess {excess if excess is None else f'{excess * 100:.2f} cm'}; "
+          f"{'FEASIBLE' if report['feasible'] else 'not feasible'}")
+    print(f"  run it: sts-pin simulate --config {args.out}/best_config.json --out DIR")
+    return 0
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("tune", help="CNS learning: CMA-ES over COMB shape, seat-off plan and CNS gains")
+    p.add_argument("--out", required=True, help="output folder")
+    p.add_argument("--budget", type=int, default=240, help="evaluations (whole generations; default 240)")
+    p.add_argument("--workers", type=int, default=1, help="local processes evaluating in parallel")
+    p.add_argument("--seed", type=int, default=1, help="CMA-ES seed (>= 1; default 1)")
+    p.add_argument("--sigma", type=float, default=0.25, help="initial step on the [0, 1] scale (default 0.25)")
+    p.add_argument("--popsize", type=int, default=None, help="CMA-ES population (default 4 + 3 ln n)")
+    p.add_argument("--free-duration", action="store_true", help="learn the duration in [1.5, 3.3] s")
+    p.add_argument("--free-start", action="store_true",
+                   help="learn the seated COMB x in [0.25, start] m (feet placed back)")
+    p.add_argument("--config", metavar="JSON", help="start from these parameters (JSON or summary.json)")
+    p.add_argument("--set", action="append", metavar="PATH=VALUE", help="override a start parameter")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=_run)
