@@ -5,7 +5,7 @@ piecewise quintic (DESIGN.md §3): each axis moves rest-to-rest, with the minimu
 s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ (C², zero velocity and acceleration at both knots), between knots that
 are all parameters (:class:`~sts_pin.params.TrajectoryParameters`). A user CSV of ``time,x,y``
 is interpolated by a C² quintic spline instead (and :class:`KnotTrajectory`, ``shape="knots"``,
-is the few-knot monotone path that ``sts-pin tune`` learns), whose derivative gives the COMB velocity that
+is the few-knot monotone C² path that ``sts-pin tune`` learns), whose derivative gives the COMB velocity that
 eq 45 needs; outside the file's time range COMB holds its first/last value.
 """
 from __future__ import annotations
@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 from bisect import bisect_right
 
-from scipy.interpolate import CubicHermiteSpline, PchipInterpolator, make_interp_spline
+from scipy.interpolate import BPoly, PchipInterpolator, PPoly, make_interp_spline
 
 from .params import ParameterError, TrajectoryParameters
 
@@ -60,13 +60,15 @@ class QuinticTrajectory:
 
 
 class KnotTrajectory:
-    """COMB with a few knots per axis (issue 7): monotone, C¹, at rest at both ends.
+    """COMB with a few knots per axis (issue 7): monotone, C², at rest at both ends.
 
     Each axis runs from ``start`` to ``end`` inside its window; in between it passes the progress
     values ``x_knots``/``y_knots`` (fractions of the way, non-decreasing) at equally spaced times.
-    The slopes at the knots are PCHIP's (Fritsch-Carlson, so the path never overshoots and stays
-    monotone) and zero at both ends; the cubic Hermite pieces are C¹, which is what eq 45 needs
-    (COMB and its velocity). With no knots it is the cubic smoothstep 3τ² − 2τ³.
+    Piecewise quintic Hermite: at each knot the slope is PCHIP's (Fritsch-Carlson, so the path
+    neither overshoots nor turns back) and the acceleration the central difference of those
+    slopes; both are zero at the ends. The pieces join C², so COMB's acceleration (and the PD
+    force, eq 45) has no jumps at the knots. A piece whose quintic would turn back takes zero
+    acceleration at its ends instead. With no knots it is the minimum-jerk quintic.
     """
 
     def __init__(self, params: TrajectoryParameters):
@@ -78,9 +80,7 @@ class KnotTrajectory:
             t1 = p.start_time + window[1] * p.duration
             tau = np.linspace(0.0, 1.0, len(knots) + 2)
             prog = np.concatenate([[0.0], np.asarray(knots, dtype=float), [1.0]])
-            slope = PchipInterpolator(tau, prog).derivative()(tau) if len(knots) else np.zeros(2)
-            slope[0] = slope[-1] = 0.0
-            poly = CubicHermiteSpline(tau, prog, slope)
+            poly = _monotone_quintic(tau, prog)
             times = list(t0 + tau * (t1 - t0))
             coeffs = [tuple(poly.c[:, i]) for i in range(poly.c.shape[1])]
             self._axes.append((times, coeffs, t1 - t0, p.start[axis], p.end[axis] - p.start[axis]))
@@ -97,14 +97,34 @@ class KnotTrajectory:
                 out[axis] = a + delta
             else:
                 i = bisect_right(times, t) - 1
-                c3, c2, c1, c0 = coeffs[i]
+                c5, c4, c3, c2, c1, c0 = coeffs[i]
                 u = (t - times[i]) / span  # in units of the window's τ
-                out[axis] = a + delta * (((c3 * u + c2) * u + c1) * u + c0)
-                out[axis + 2] = delta * ((3.0 * c3 * u + 2.0 * c2) * u + c1) / span
+                out[axis] = a + delta * (((((c5 * u + c4) * u + c3) * u + c2) * u + c1) * u + c0)
+                out[axis + 2] = delta * ((((5.0 * c5 * u + 4.0 * c4) * u + 3.0 * c3) * u
+                                          + 2.0 * c2) * u + c1) / span
         return out[0], out[1], out[2], out[3]
 
     def sample(self, t: np.ndarray) -> np.ndarray:
         return np.array([self(float(ti)) for ti in np.atleast_1d(t)])
+
+
+def _monotone_quintic(tau: np.ndarray, prog: np.ndarray) -> PPoly:
+    """Piecewise quintic through (τ, progress) with PCHIP slopes, C², at rest at the ends."""
+    slope = PchipInterpolator(tau, prog).derivative()(tau) if tau.size > 2 else np.zeros(2)
+    slope[0] = slope[-1] = 0.0
+    acc = np.zeros_like(tau)
+    acc[1:-1] = (slope[2:] - slope[:-2]) / (tau[2:] - tau[:-2])
+    u = np.linspace(0.0, 1.0, 41)
+    for _ in range(tau.size):
+        poly = PPoly.from_bernstein_basis(
+            BPoly.from_derivatives(tau, [[p, m, a] for p, m, a in zip(prog, slope, acc)]))
+        bad = [i for i in range(tau.size - 1)
+               if np.min(poly.derivative()(tau[i] + u * (tau[i + 1] - tau[i]))) < -1e-12]
+        if not bad:
+            break
+        for i in bad:
+            acc[i] = acc[i + 1] = 0.0
+    return poly
 
 
 class CsvTrajectory:
