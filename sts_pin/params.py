@@ -59,7 +59,7 @@ class Link:
     length: float
     """Length from the link origin to the next joint along body x, m (Table 1)."""
     com_x: float
-    """Centre of mass along body x from the link origin, m (Dumas & Wojtusch 2017; DESIGN.md §2)."""
+    """Centre of mass along body x from the link origin, m (Dumas et al. 2007 Table 2; DESIGN.md §2)."""
     inertia: tuple[float, float, float, float, float, float]
     """(Ixx, Iyy, Izz, Ixy, Ixz, Iyz) about the COM in the body frame, kg m² (Table 1)."""
 
@@ -74,14 +74,18 @@ class Link:
 
 
 # Table 1. Masses are Dumas (2007) male fractions of a 72.6 kg subject: the chain is the HAT on
-# ONE leg (DESIGN.md §2). COM positions: shank and thigh COM 0.433 L from their distal joint
-# (knee, hip), HAT COM 0.262 m from the hip, foot COM at mid-length on the ground; with these the
-# upright four-link COM lands on the thesis's final COMB (see tests/test_body.py).
+# ONE leg (DESIGN.md §2). COM positions (Table 1 gives none) from Dumas, Chèze & Verriest 2007
+# (J Biomech 40:543, Table 2, males), as the thesis's Dumas & Wojtusch 2017 tabulate them: shank
+# COM 41.0 % of its length from the knee (0.590 L from the ankle, the link origin), thigh COM
+# 42.9 % from the hip (0.571 L from the knee); their small offsets off the segment axis are
+# dropped (a link has only an along-axis COM). The HAT COM, 0.2605 m from the hip, is refitted so
+# that the upright four-link COM height is the thesis's final COMB y, 0.9574 m (§6.1); the foot
+# COM is taken at mid-link on the ground. See tests/test_body.py.
 TABLE1_LINKS = (
     Link("foot", 0.87, 0.11, 0.055, (5.2e-4, 0.002, 0.002, 1.9e-4, -1.3e-4, 3.1e-5)),
-    Link("shank", 3.48, 0.44, 0.567 * 0.44, (0.0067, 0.05, 0.05, -0.001, -0.001, 2.6e-4)),
-    Link("thigh", 8.92, 0.385, 0.567 * 0.385, (0.02, 0.11, 0.11, 0.006, 0.006, 5.29e-4)),
-    Link("hat", 46.17, 0.83, 0.262, (0.64, 2.58, 2.25, -0.03, 3.8e-4, 0.002)),
+    Link("shank", 3.48, 0.44, 0.590 * 0.44, (0.0067, 0.05, 0.05, -0.001, -0.001, 2.6e-4)),
+    Link("thigh", 8.92, 0.385, 0.571 * 0.385, (0.02, 0.11, 0.11, 0.006, 0.006, 5.29e-4)),
+    Link("hat", 46.17, 0.83, 0.2605, (0.64, 2.58, 2.25, -0.03, 3.8e-4, 0.002)),
 )
 
 

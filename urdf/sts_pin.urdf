@@ -16,7 +16,7 @@
   </link>
   <link name="shank">
     <inertial>
-      <origin xyz="0.24947999999999998 0 0" rpy="0 0 0"/>
+      <origin xyz="0.2596 0 0" rpy="0 0 0"/>
       <mass value="3.48"/>
       <inertia ixx="0.0067" ixy="-0.001" ixz="-0.001" iyy="0.05" iyz="0.00026" izz="0.05"/>
     </inertial>
@@ -28,7 +28,7 @@
   </link>
   <link name="thigh">
     <inertial>
-      <origin xyz="0.218295 0 0" rpy="0 0 0"/>
+      <origin xyz="0.21983499999999997 0 0" rpy="0 0 0"/>
       <mass value="8.92"/>
       <inertia ixx="0.02" ixy="0.006" ixz="0.006" iyy="0.11" iyz="0.000529" izz="0.11"/>
     </inertial>
@@ -40,7 +40,7 @@
   </link>
   <link name="hat">
     <inertial>
-      <origin xyz="0.262 0 0" rpy="0 0 0"/>
+      <origin xyz="0.2605 0 0" rpy="0 0 0"/>
       <mass value="46.17"/>
       <inertia ixx="0.64" ixy="-0.03" ixz="0.00038" iyy="2.58" iyz="0.002" izz="2.25"/>
     </inertial>
