@@ -78,14 +78,15 @@ class Link:
 # (J Biomech 40:543, Table 2, males), as the thesis's Dumas & Wojtusch 2017 tabulate them: shank
 # COM 41.0 % of its length from the knee (0.590 L from the ankle, the link origin), thigh COM
 # 42.9 % from the hip (0.571 L from the knee); their small offsets off the segment axis are
-# dropped (a link has only an along-axis COM). The HAT COM, 0.2605 m from the hip, is refitted so
-# that the upright four-link COM height is the thesis's final COMB y, 0.9574 m (§6.1); the foot
-# COM is taken at mid-link on the ground. See tests/test_body.py.
+# dropped (a link has only an along-axis COM). The HAT COM, 0.2610 m from the hip, is refitted so
+# that the thesis's final COMB (0.0973, 0.9574) m (§6.1) is reached with straight legs (ankle 90°,
+# knee 0°) and the trunk leaning 3.4° (hip flexion); the foot COM is taken at mid-link on the
+# ground. See tests/test_body.py.
 TABLE1_LINKS = (
     Link("foot", 0.87, 0.11, 0.055, (5.2e-4, 0.002, 0.002, 1.9e-4, -1.3e-4, 3.1e-5)),
     Link("shank", 3.48, 0.44, 0.590 * 0.44, (0.0067, 0.05, 0.05, -0.001, -0.001, 2.6e-4)),
     Link("thigh", 8.92, 0.385, 0.571 * 0.385, (0.02, 0.11, 0.11, 0.006, 0.006, 5.29e-4)),
-    Link("hat", 46.17, 0.83, 0.2605, (0.64, 2.58, 2.25, -0.03, 3.8e-4, 0.002)),
+    Link("hat", 46.17, 0.83, 0.2610, (0.64, 2.58, 2.25, -0.03, 3.8e-4, 0.002)),
 )
 
 

@@ -27,7 +27,17 @@ def test_standing_com_lands_on_final_comb(body):
     """DESIGN.md §2: upright, the four-link COM sits at the thesis's final COMB within ~1 cm."""
     com = body.com(np.radians([90.0, 0.0, 0.0]))
     assert np.linalg.norm(com - [0.0973, 0.9574]) < 0.013
-    assert abs(com[1] - 0.9574) < 1e-3  # height within 1 mm; the 1.2 cm in x is a 0.7 deg lean
+    assert abs(com[1] - 0.9574) < 1e-3  # height within 1 mm; the 1.2 cm in x is a 3.4 deg lean
+    # the HAT COM refit: straight legs and a 3.364 deg trunk lean reach the final COMB exactly
+    np.testing.assert_allclose(body.com(np.array([np.pi / 2, 0.0, np.radians(3.364)])),
+                               [0.0973, 0.9574], atol=2e-5)
+
+
+def test_com_positions_are_dumas_2007(body):
+    """Dumas et al. 2007 Table 2 (males): shank COM 41.0 % from the knee, thigh 42.9 % from the hip."""
+    shank, thigh = body.params.link("shank"), body.params.link("thigh")
+    assert shank.length - shank.com_x == pytest.approx(0.410 * shank.length)
+    assert thigh.length - thigh.com_x == pytest.approx(0.429 * thigh.length)
 
 
 def test_whole_body_com_includes_the_foot(body):

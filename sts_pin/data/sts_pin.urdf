@@ -40,7 +40,7 @@
   </link>
   <link name="hat">
     <inertial>
-      <origin xyz="0.2605 0 0" rpy="0 0 0"/>
+      <origin xyz="0.261 0 0" rpy="0 0 0"/>
       <mass value="46.17"/>
       <inertia ixx="0.64" ixy="-0.03" ixz="0.00038" iyy="2.58" iyz="0.002" izz="2.25"/>
     </inertial>
