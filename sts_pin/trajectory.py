@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 from bisect import bisect_right
 
-from scipy.interpolate import BPoly, PchipInterpolator, PPoly, make_interp_spline
+from scipy.interpolate import BPoly, CubicSpline, PPoly, make_interp_spline
 
 from .params import ParameterError, TrajectoryParameters
 
@@ -64,9 +64,9 @@ class KnotTrajectory:
 
     Each axis runs from ``start`` to ``end`` inside its window; in between it passes the progress
     values ``x_knots``/``y_knots`` (fractions of the way, non-decreasing) at equally spaced times.
-    Piecewise quintic Hermite: at each knot the slope is PCHIP's (Fritsch-Carlson, so the path
-    neither overshoots nor turns back) and the acceleration the central difference of those
-    slopes; both are zero at the ends. The pieces join C², so COMB's acceleration (and the PD
+    Piecewise quintic Hermite: at each knot the slope is the clamped cubic spline's, limited to
+    the Fritsch-Carlson range (so the path neither overshoots nor turns back), and the
+    acceleration the central difference of those slopes; both are zero at the ends. The pieces join C², so COMB's acceleration (and the PD
     force, eq 45) has no jumps at the knots. A piece whose quintic would turn back takes zero
     acceleration at its ends instead. With no knots it is the minimum-jerk quintic.
     """
@@ -109,13 +109,21 @@ class KnotTrajectory:
 
 
 def _monotone_quintic(tau: np.ndarray, prog: np.ndarray) -> PPoly:
-    """Piecewise quintic through (τ, progress) with PCHIP slopes, C², at rest at the ends."""
-    slope = PchipInterpolator(tau, prog).derivative()(tau) if tau.size > 2 else np.zeros(2)
+    """Piecewise quintic through (τ, progress), C², monotone, at rest at the ends.
+
+    Knot slopes: those of the clamped C² cubic spline, limited to the Fritsch-Carlson range
+    [0, 3 min(adjacent secants)] (0 where a secant is 0); accelerations: central differences of
+    the slopes. A piece whose derivative would turn negative gets zero end accelerations, then
+    smaller end slopes, until it does not.
+    """
+    secant = np.diff(prog) / np.diff(tau)
+    slope = CubicSpline(tau, prog, bc_type="clamped")(tau, 1) if tau.size > 2 else np.zeros(2)
     slope[0] = slope[-1] = 0.0
+    slope[1:-1] = np.clip(slope[1:-1], 0.0, 3.0 * np.minimum(secant[:-1], secant[1:]))
     acc = np.zeros_like(tau)
     acc[1:-1] = (slope[2:] - slope[:-2]) / (tau[2:] - tau[:-2])
-    u = np.linspace(0.0, 1.0, 41)
-    for _ in range(tau.size):
+    u = np.linspace(0.0, 1.0, 201)
+    for _ in range(60):
         poly = PPoly.from_bernstein_basis(
             BPoly.from_derivatives(tau, [[p, m, a] for p, m, a in zip(prog, slope, acc)]))
         bad = [i for i in range(tau.size - 1)
@@ -123,7 +131,11 @@ def _monotone_quintic(tau: np.ndarray, prog: np.ndarray) -> PPoly:
         if not bad:
             break
         for i in bad:
-            acc[i] = acc[i + 1] = 0.0
+            if acc[i] or acc[i + 1]:
+                acc[i] = acc[i + 1] = 0.0
+            else:
+                slope[i] *= 0.8
+                slope[i + 1] *= 0.8
     return poly
 
 

@@ -247,6 +247,7 @@ def tune(base: SimulationConfig, budget: int = 240, workers: int = 1, seed: int 
     generations = budget // lam
     es = cma.CMAEvolutionStrategy(x0, sigma, {"bounds": [0.0, 1.0], "seed": seed, "popsize": lam,
                                               "verbose": -9, "maxfevals": generations * lam + 1})
+    es.inject([x0], force=True)  # the start itself is the first run: the result is never worse
     history: list[dict] = []
     best_u, best = x0, None
     start = time.perf_counter()
@@ -284,11 +285,14 @@ def tune(base: SimulationConfig, budget: int = 240, workers: int = 1, seed: int 
 def write_outputs(out: Path, base: SimulationConfig, result: TuneResult, settings: dict) -> dict:
     """Best config, its run, the evaluation log, convergence and before/after figures."""
     from .results import _jsonable
-    from .simulate import simulate
+    from .simulate import SimulationError, simulate
 
     out.mkdir(parents=True, exist_ok=True)
-    tuned = simulate(result.best)
-    tuned.write(out / "run")
+    try:
+        tuned, failed = simulate(result.best), None
+        tuned.write(out / "run")
+    except (ParameterError, SimulationError) as exc:  # every run of a tiny budget may fail
+        tuned, failed = None, str(exc)
     (out / "best_config.json").write_text(json.dumps(_jsonable(result.best.to_dict()), indent=2) + "\n")
     with open(out / "evaluations.csv", "w", newline="") as f:
         w = csv.writer(f)
@@ -306,11 +310,12 @@ def write_outputs(out: Path, base: SimulationConfig, result: TuneResult, setting
         note = None
     _plot_convergence(out / "convergence.png", result.history)
     _plot_before_after(out / "before_after.png", before, tuned, base, result.best, note)
-    cop = tuned.summary["centre_of_pressure"]
+    feasible = tuned is not None and bool(tuned.summary["centre_of_pressure"]["feasible"])
     report = {**settings, "evaluations": result.evaluations, "wall_seconds": result.wall_seconds,
               "seconds_per_evaluation": result.wall_seconds / max(1, result.evaluations),
               "best_objective": result.best_score["objective"], "best_score": result.best_score,
-              "feasible": bool(cop["feasible"]) and bool(result.best_score["feasible"]),
+              "best_run_failed": failed,
+              "feasible": feasible and bool(result.best_score["feasible"]),
               "variables": {v.name: v.value(x) for v, x in zip(result.spec, encode(result.best, result.spec))},
               "bounds": {v.name: [v.lower, v.upper] for v in result.spec}}
     (out / "tune.json").write_text(json.dumps(_jsonable(report), indent=2) + "\n")

@@ -68,3 +68,49 @@ def test_bad_csv(tmp_path, content, message):
 def test_missing_csv():
     with pytest.raises(TrajectoryError, match="cannot be read"):
         CsvTrajectory("/nonexistent/comb.csv")
+
+
+# ---- KnotTrajectory (issue 7) ----
+
+from sts_pin.trajectory import KnotTrajectory  # noqa: E402
+
+
+def _knots(x=(0.3, 0.8), y=(0.1, 0.5)):
+    return KnotTrajectory(TrajectoryParameters(shape="knots", x_knots=x, y_knots=y))
+
+
+def test_knot_path_passes_its_knots_and_ends_at_rest():
+    traj = _knots()
+    assert traj(0.0) == (0.3516, 0.6466, 0.0, 0.0)
+    assert traj(4.0) == pytest.approx((0.0973, 0.9574, 0.0, 0.0))
+    # x knots at 1/3 and 2/3 of the x window (0 .. 0.8 of 3.11 s from 0.5 s)
+    for frac, progress in ((1 / 3, 0.3), (2 / 3, 0.8)):
+        x = traj(0.5 + frac * 0.8 * 3.11)[0]
+        assert x == pytest.approx(0.3516 + progress * (0.0973 - 0.3516))
+    y = traj(0.5 + (0.1 + 0.9 / 3) * 3.11)[1]
+    assert y == pytest.approx(0.6466 + 0.1 * (0.9574 - 0.6466))
+
+
+@pytest.mark.parametrize("x", [(0.3, 0.8), (0.05, 0.95), (0.5, 0.5), (0.0, 1.0), ()])
+def test_knot_path_is_monotone_and_c2(x):
+    traj = _knots(x=x)
+    t = np.linspace(0, 4, 40001)
+    s = traj.sample(t)
+    dt = t[1] - t[0]
+    assert np.all(np.diff(s[:, 0]) <= 1e-15) and np.all(np.diff(s[:, 1]) >= -1e-15)
+    assert s[:, 0].min() >= 0.0973 - 1e-12 and s[:, 0].max() <= 0.3516 + 1e-12  # no overshoot
+    np.testing.assert_allclose(np.gradient(s[:, 0], dt), s[:, 2], atol=1e-5)
+    acc = np.gradient(s[:, 2], dt)
+    assert np.abs(np.diff(acc)).max() < 5e-3  # no jumps in acceleration at the knots
+
+
+def test_no_knots_is_the_minimum_jerk_quintic():
+    t = np.linspace(0, 4, 401)
+    np.testing.assert_allclose(_knots(x=(), y=()).sample(t), QuinticTrajectory().sample(t), atol=1e-12)
+
+
+def test_knots_validate():
+    with pytest.raises(ParameterError, match=r"trajectory\.x_knots\[1\] must be in \[0\.5, 1\]"):
+        TrajectoryParameters(x_knots=(0.5, 0.4))
+    with pytest.raises(ParameterError, match=r"trajectory\.shape"):
+        TrajectoryParameters(shape="spline")

@@ -1,0 +1,56 @@
+"""The real foot and the balance check (issue 7): bounds, CoP excess, a pulling ground."""
+import numpy as np
+import pytest
+
+from sts_pin.balance import centre_of_pressure, cop_excess, foot_bounds
+from sts_pin.params import FootParameters, ParameterError
+
+
+def test_foot_bounds_from_the_anthropometry():
+    foot = FootParameters()
+    toe, heel = foot_bounds(foot, 0.11)
+    assert heel == pytest.approx(0.16) and toe == pytest.approx(0.16 - 0.262)
+    assert foot.length == pytest.approx(0.152 * 1.72, abs=2e-3)  # Winter: 0.152 H, H ≈ 1.72 m
+    assert foot.cop_margin == 0.01
+
+
+def test_cop_excess_at_hand_points():
+    toe, heel, m = -0.1, 0.16, 0.01
+    cop = np.array([0.0, 0.15, 0.17, -0.095, -0.2, 0.5])
+    loaded = np.array([True, True, True, True, True, False])
+    np.testing.assert_allclose(cop_excess(cop, loaded, toe, heel, m),
+                               [0.0, 0.0, 0.02, 0.005, 0.11, 0.0])
+
+
+def test_pulling_ground_is_infeasible_with_its_intervals():
+    t = np.arange(10) * 0.1
+    grf_y = np.array([300, 200, 0.5, -0.5, -50, -3700, -20, 0.2, 100, 300], dtype=float)
+    cop = np.full(10, 0.1)
+    block = centre_of_pressure(t, cop, grf_y, FootParameters(), 0.11)
+    assert block["ground_pulling_intervals"] == [(pytest.approx(0.4), pytest.approx(0.6))]
+    assert block["unloaded_intervals"] == [(pytest.approx(0.2), pytest.approx(0.3)),
+                                           (pytest.approx(0.7), pytest.approx(0.7))]
+    assert block["min_vertical_ground_force_N"] == -3700
+    assert block["feasible"] is False and block["max_excess_m"] == 0.0
+    grf_ok = np.abs(grf_y) + 10
+    assert centre_of_pressure(t, cop, grf_ok, FootParameters(), 0.11)["feasible"] is True
+
+
+def test_cop_outside_the_margin_is_reported():
+    t = np.arange(5) * 0.1
+    cop = np.array([0.10, 0.155, 0.17, 0.10, -0.095])
+    block = centre_of_pressure(t, cop, np.full(5, 500.0), FootParameters(), 0.11)
+    assert block["behind_heel_intervals"] == [(pytest.approx(0.2), pytest.approx(0.2))]
+    assert block["outside_margin_intervals"] == [(pytest.approx(0.1), pytest.approx(0.2)),
+                                                 (pytest.approx(0.4), pytest.approx(0.4))]
+    assert block["max_excess_m"] == pytest.approx(0.02)
+    assert block["feasible"] is False
+
+
+def test_foot_parameters_validate():
+    with pytest.raises(ParameterError, match=r"foot\.length must be > foot\.heel_behind_ankle"):
+        FootParameters(length=0.04)
+    with pytest.raises(ParameterError, match=r"foot\.cop_margin"):
+        FootParameters(cop_margin=0.2)
+    with pytest.raises(ParameterError, match=r"foot\.length"):
+        FootParameters(length=-1.0)

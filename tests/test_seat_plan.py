@@ -1,0 +1,98 @@
+"""The CNS's planned seat-off (issue 7): the plan's equations at hand-computed points, and the
+run leaving the seat when the plan says, whatever the seat's stiffness."""
+import math
+
+import numpy as np
+import pytest
+
+import sts_pin
+from sts_pin.cli import apply_override
+from sts_pin.control.seat_plan import SeatPlan, smoothstep
+from sts_pin.params import ParameterError, SeatParameters, SeatPlanParameters
+
+
+def test_smoothstep_at_hand_points():
+    assert smoothstep(-0.1) == (0.0, 0.0) and smoothstep(1.2) == (1.0, 0.0)
+    assert smoothstep(0.5) == pytest.approx((0.5, 1.875))
+    s, ds = smoothstep(0.25)  # 10/64 - 15/256 + 6/1024; 30/16 * 9/16
+    assert s == pytest.approx(10 / 64 - 15 / 256 + 6 / 1024) and ds == pytest.approx(30 / 16 * 9 / 16)
+
+
+def _plan(k=2e5, c=2e3, load=370.0, sag=0.0, **kw):
+    params = SeatPlanParameters(sag_compensation=sag, **kw)
+    return SeatPlan(params, 1.0, SeatParameters(stiffness=k, damping=c), 0.5, load,
+                    compliance=6e-6)
+
+
+@pytest.mark.parametrize("k, c", [(2e4, 2e3), (2e5, 2e3), (2e6, 2e3), (2e5, 0.0)])
+def test_planned_compression_gives_the_planned_force(k, c):
+    """k δ_p + c δ̇_p = F0 (1 − s((t − t_u)/T_u)): the seat's force is exactly the plan's."""
+    plan = _plan(k, c)
+    t_u = 1.0 - 0.4
+    for t in np.linspace(0.0, 1.0, 101):
+        d, rate = plan._compression_at(t)
+        planned = 370.0 * (1.0 - smoothstep((t - t_u) / 0.4)[0])
+        assert k * d + c * rate == pytest.approx(planned, abs=1e-6)
+    assert plan._compression_at(0.2) == (370.0 / k, 0.0)  # before unloading: the t0 compression
+    # after seat-off the remaining compression decays with the seat's own time constant c/k
+    d1, _ = plan._compression_at(1.0)
+    d2, r2 = plan._compression_at(1.05)
+    expected = d1 * math.exp(-0.05 * k / c) if c else 0.0
+    assert d2 == pytest.approx(expected, abs=1e-15)
+    assert k * d2 + c * r2 == pytest.approx(0.0, abs=1e-9)
+
+
+def test_lift_release_and_sag_at_hand_points():
+    plan = _plan(c=0.0, sag=0.5)  # no damper: δ_p = F_p / k, zero at seat-off
+    h, v, ramp, rel = 0.5, 0.1, 0.1, 0.2
+    sag = 0.5 * 6e-6 * 370.0
+    y, vy, g = plan.target(0.0)
+    assert (y, vy, g) == pytest.approx((h - 370.0 / 2e5, 0.0, 1.0))
+    y, vy, g = plan.target(1.0)
+    assert (y, vy, g) == pytest.approx((h + sag, 0.0, 1.0))
+    y, vy, g = plan.target(1.0 + ramp / 2)  # constant acceleration v/ramp
+    assert y == pytest.approx(h + sag + v * ramp / 8) and vy == pytest.approx(v / 2)
+    assert g == pytest.approx(1.0 - smoothstep(ramp / 2 / rel)[0])
+    y, vy, g = plan.target(1.0 + 0.15)
+    assert y == pytest.approx(h + sag + v * (0.15 - ramp / 2)) and vy == pytest.approx(v)
+    assert plan.target(1.0 + rel / 2)[2] == pytest.approx(0.5)
+    assert plan.target(1.0 + rel) == (0.0, 0.0, 0.0)
+    assert plan.force(1.0 + rel, 0.4, 0.0) == (0.0, 0.0)
+    # the PD itself: F = g (k (y_p − y) + c (ẏ_p − ẏ))
+    yp, vp, g = plan.target(0.9)
+    assert plan.force(0.9, 0.49, 0.01)[0] == pytest.approx(g * (1e6 * (yp - 0.49) + 1e5 * (vp - 0.01)))
+
+
+def test_parameters_validate_with_their_dotted_names():
+    with pytest.raises(ParameterError, match=r"model_v\.seat_plan\.seat_off_fraction.*\(0, 1\)"):
+        SeatPlanParameters(seat_off_fraction=1.2)
+    with pytest.raises(ParameterError, match=r"model_v\.seat_plan\.unloading_duration"):
+        SeatPlanParameters(unloading_duration=0.0)
+    with pytest.raises(ParameterError, match=r"model_v\.seat_plan\.sag_compensation"):
+        SeatPlanParameters(sag_compensation=2.0)
+    config = apply_override(sts_pin.SimulationConfig(), "model_v.seat_plan.unloading_duration=2.0")
+    with pytest.raises(ParameterError, match=r"unloading_duration must be <= the planned seat-off"):
+        sts_pin.build(config)
+
+
+def test_seat_off_is_planned_not_set_by_the_seat_stiffness(default_run):
+    """Issue 7: seat-off of the default run moves by at most 0.05 s for seat stiffness ×10, ÷10."""
+    base = default_run.summary["events"]["seat_off"]
+    planned = default_run.summary["seat"]["seat_off_planned_s"]
+    assert planned <= base <= planned + 0.06  # the hip crosses the seat early in the lift
+    for k in (2e4, 2e6):
+        run = sts_pin.simulate(apply_override(sts_pin.SimulationConfig(), f"model_a.seat.stiffness={k}"))
+        assert abs(run.summary["events"]["seat_off"] - base) <= 0.05, k
+        assert run.summary["initial"]["seat_force_N"] == pytest.approx(
+            default_run.summary["initial"]["seat_force_N"])  # same static share at t0
+
+
+def test_without_the_plan_seat_off_drifts_with_the_stiffness():
+    """The core's behaviour, kept under model_v.seat_plan.enabled=False: seat-off by drift."""
+    off = {}
+    for k in (2e4, 2e6):
+        config = sts_pin.SimulationConfig()
+        for s in ("model_v.seat_plan.enabled=False", f"model_a.seat.stiffness={k}"):
+            config = apply_override(config, s)
+        off[k] = sts_pin.simulate(config).summary["events"]["seat_off"]
+    assert off[2e4] - off[2e6] > 0.1

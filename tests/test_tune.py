@@ -1,0 +1,90 @@
+"""CNS learning (`sts-pin tune`, issue 7): variables, scoring, a tiny reproducible search, outputs."""
+import json
+import math
+
+import numpy as np
+import pytest
+
+import sts_pin
+from sts_pin.cli import main
+from sts_pin.params import ParameterError
+from sts_pin.tune import Variable, decode, encode, evaluate, score, tune, variables
+
+
+def test_variable_scaling_at_hand_points():
+    lin = Variable("a", 0.0, 0.3)
+    assert lin.value(0.5) == pytest.approx(0.15) and lin.value(-1) == 0.0 and lin.value(2) == 0.3
+    log = Variable("b", 3e5, 3e6, log=True)
+    assert log.value(0.5) == pytest.approx(math.sqrt(3e5 * 3e6))
+    assert log.unit(3e5) == 0.0 and log.unit(3e6) == pytest.approx(1.0)
+    assert log.unit(log.value(0.37)) == pytest.approx(0.37)
+
+
+def test_encode_decode_round_trip():
+    base = sts_pin.SimulationConfig()
+    spec = variables(base, free_duration=True)
+    config = decode(encode(base, spec), base, spec)
+    assert config.trajectory.shape == "knots"
+    assert config.trajectory.x_window == pytest.approx(base.trajectory.x_window)
+    assert config.trajectory.x_knots == pytest.approx((0.20988, 0.79012), abs=1e-5)  # min-jerk S
+    assert config.trajectory.duration == pytest.approx(3.11)
+    assert config.model_v.learned_damping == pytest.approx(base.model_v.learned_damping)
+    assert config.model_v.com_stiffness == pytest.approx(1e6)
+    assert config.initial.ankle_deg == pytest.approx(90.0)
+    assert [v.name for v in spec][-1] == "trajectory.duration"
+    ankle = [v for v in spec if v.name == "initial.ankle_deg"][0]
+    assert (ankle.lower, ankle.upper) == (78.0, 90.0)  # the model-V ankle limits (Table 5)
+
+
+def test_score_of_the_default_run(default_run):
+    config = sts_pin.SimulationConfig()
+    s = score(default_run, config)
+    t = default_run.time
+    effort = np.trapezoid(((default_run.tau_net / 72.6) ** 2).sum(axis=1), t) / (t[-1] - t[0])
+    assert s["effort"] == pytest.approx(effort)
+    excess = s["max_cop_excess_m"]
+    assert excess == pytest.approx(default_run.summary["centre_of_pressure"]["max_excess_m"])
+    assert s["penalties"]["cop"] > 10.0 * excess / 0.01  # worst excess plus its integral
+    assert s["penalties"]["cushion"] == 0.0 and s["penalties"]["com_tracking"] == 0.0
+    assert s["feasible"] is False and s["objective"] == pytest.approx(s["effort"] + s["penalty"])
+
+
+def test_a_failed_run_scores_worse_the_earlier_it_fails():
+    config = sts_pin.SimulationConfig()
+    early = evaluate(config.replace(trajectory=config.trajectory.__class__(end=(0.6, 1.3))))
+    assert early["failed"] and early["objective"] > 1000.0 and early["feasible"] is False
+
+
+def test_tiny_search_is_reproducible():
+    base = sts_pin.SimulationConfig()
+    a = tune(base, budget=4, popsize=4, seed=3, progress=False)
+    b = tune(base, budget=4, popsize=4, seed=3, progress=False)
+    assert a.evaluations == 4
+    assert [h["objective"] for h in a.history] == [h["objective"] for h in b.history]
+    assert a.best_score["objective"] == min(h["objective"] for h in a.history)
+
+
+def test_bad_settings_are_parameter_errors():
+    with pytest.raises(ParameterError, match="--budget"):
+        tune(sts_pin.SimulationConfig(), budget=1)
+    with pytest.raises(ParameterError, match="--seed"):
+        tune(sts_pin.SimulationConfig(), budget=4, seed=0)
+
+
+def test_cli_tune_writes_a_runnable_config(tmp_path, capsys):
+    out = tmp_path / "tuned"
+    assert main(["tune", "--out", str(out), "--budget", "4", "--popsize", "4", "--workers", "2",
+                 "--no-progress"]) == 0
+    for name in ("best_config.json", "tune.json", "evaluations.csv", "convergence.png",
+                 "before_after.png", "run/summary.json", "run/joint_torques.csv"):
+        assert (out / name).exists(), name
+    report = json.loads((out / "tune.json").read_text())
+    assert report["evaluations"] == 4 and len((out / "evaluations.csv").read_text().splitlines()) == 5
+    again = tmp_path / "again"
+    assert main(["simulate", "--config", str(out / "best_config.json"), "--out", str(again)]) == 0
+    s1 = json.loads((out / "run" / "summary.json").read_text())
+    s2 = json.loads((again / "summary.json").read_text())
+    assert s1["peak_net_torque"] == s2["peak_net_torque"]
+    assert main(["tune", "--out", str(tmp_path / "bad"), "--budget", "1"]) == 2
+    assert "--budget" in capsys.readouterr().err
+    assert not (tmp_path / "bad").exists()
