@@ -10,8 +10,7 @@ from .control.pid import JointPID
 from .elements.seat import Seat
 from .models import ModelA, ModelV
 from .params import ParameterError, SimulationConfig
-from .posture import check_reachable, com_ik_fixed_ankle, posture_family
-from .solve import output_grid
+from .posture import check_reachable, closest_posture, com_ik_fixed_ankle, posture_family
 from .system import System
 from .trajectory import make_trajectory
 
@@ -39,33 +38,21 @@ class InitialState:
 
 def build(config: SimulationConfig) -> tuple[System, InitialState]:
     """The system and its static initial state for ``config``."""
-    trajectory = make_trajectory(config.trajectory, config.trajectory_csv)
+    trajectory = make_trajectory(config.trajectory, config.trajectory_csv, config.solver.t_end,
+                                 config.trajectory_csv_sha256)
     body_v, body_a = Body(config.body), Body(config.body)
     model_v = ModelV(body_v, config.model_v)
     pid = JointPID(config.model_a.pid)
-    if config.model_v.com_stiffness <= 0:
-        raise ParameterError("model_v.com_stiffness must be > 0 for a static seated start")
 
     lo_v, hi_v = model_v.cushion.lower, model_v.cushion.upper
     comb0 = np.array(trajectory(0.0)[:2])
     weight = body_v.total_mass * config.body.gravity
     sag = model_v.pd.static_sag(weight)
     target = comb0 - np.array([0.0, sag])
-    ankle = np.radians(config.initial.ankle_deg)
-    if not (lo_v[0] <= ankle <= hi_v[0]):
-        raise ParameterError(f"initial.ankle_deg must lie within the model-V ankle limits "
-                             f"[{np.degrees(lo_v[0]):g}, {np.degrees(hi_v[0]):g}] deg, got {config.initial.ankle_deg:g}")
-    seated = com_ik_fixed_ankle(body_v, target, ankle, lo_v, hi_v)
-    if seated.residual > 1e-6:
-        raise ParameterError(
-            f"initial.ankle_deg = {config.initial.ankle_deg:g}: no seated posture within the model-V "
-            f"limits puts the COM on COMB(t0) (closest {seated.residual * 1e3:.1f} mm)")
-    family = posture_family(body_v, target, lo_v, hi_v, seated)
+    seated, family = _seated_posture(body_v, target, lo_v, hi_v, config, comb0, sag)
 
-    grid = output_grid(config)
-    comb = trajectory.sample(grid)[:, :2]
     dmax = model_v.cushion.max_deformation
-    check_reachable(body_v, grid, comb, lo_v - dmax, hi_v + dmax, seated.q)
+    _check_trajectory(body_v, trajectory, config, lo_v - dmax, hi_v + dmax, seated.q)
 
     q0 = seated.q
     model_a = ModelA(body_a, config.model_a, seat=None)
@@ -86,3 +73,48 @@ def build(config: SimulationConfig) -> tuple[System, InitialState]:
     system.n_rhs = 0
     return system, InitialState(x0, q0, seated.residual, sag, seat_force, seat_height, float(hip[0]),
                                 hold, family, start_acc)
+
+
+def _seated_posture(body, target, lo, hi, config: SimulationConfig, comb0, sag):
+    """The seated posture by the ``initial.ankle_deg`` rule, and the family's ends; errors name
+    the parameter that makes the start impossible."""
+    anywhere = closest_posture(body, target, lo, hi)
+    if anywhere.residual > 1e-6:
+        source = (f"the trajectory CSV's first row ({config.trajectory_csv})" if config.trajectory_csv
+                  else "trajectory.start")
+        suspects = [f"{source}: COMB(t0) = ({comb0[0]:.4f}, {comb0[1]:.4f}) m",
+                    "body.* (segment lengths and masses)", "model_v.limits"]
+        if sag > 0.01:
+            suspects.insert(0, f"model_v.com_stiffness = {config.model_v.com_stiffness:g} N/m, whose "
+                               f"static sag M g / C_P = {sag * 1e3:.0f} mm pulls COM-V below COMB")
+        raise ParameterError(
+            f"no seated posture within the model-V limits puts the COM at COMB(t0) less the PD sag "
+            f"(closest {anywhere.residual * 1e3:.1f} mm away); check " + "; ".join(suspects))
+    family = posture_family(body, target, lo, hi, anywhere)
+    ankle_lo, ankle_hi = np.degrees(family[0][0]), np.degrees(family[1][0])
+    ankle = config.initial.ankle_deg
+    if not (ankle_lo - 1e-6 <= ankle <= ankle_hi + 1e-6):
+        raise ParameterError(
+            f"initial.ankle_deg must be in [{ankle_lo:.2f}, {ankle_hi:.2f}] deg (the seated postures "
+            f"that reach COMB(t0) within the model-V limits), got {ankle:g}")
+    ankle = float(np.clip(np.radians(ankle), family[0][0], family[1][0]))
+    seated = com_ik_fixed_ankle(body, target, ankle, lo, hi, guess=anywhere.q[1:])
+    if seated.residual > 1e-6:  # pragma: no cover - inside the family the IK converges
+        raise ParameterError(f"initial.ankle_deg = {config.initial.ankle_deg:g}: no seated posture "
+                             f"found (closest {seated.residual * 1e3:.1f} mm)")
+    return seated, family
+
+
+def _check_trajectory(body, trajectory, config: SimulationConfig, lower, upper, q_start) -> None:
+    """Every COMB point of the run must be reachable; the end point is checked first."""
+    end_time = min(config.solver.t_end, trajectory.movement_end)
+    end = np.array(trajectory(end_time)[:2])
+    closest = closest_posture(body, end, lower, upper)
+    if closest.residual > 1e-4:
+        name = (f"the trajectory CSV's COMB at t = {end_time:g} s" if config.trajectory_csv
+                else "trajectory.end")
+        raise ParameterError(
+            f"{name} = ({end[0]:.4f}, {end[1]:.4f}) m is out of reach: the closest COM of model-V "
+            f"within its limits plus their maximum deformations is {closest.residual * 1e3:.1f} mm away")
+    times = np.unique(np.r_[np.arange(0.0, end_time, 0.01), end_time])
+    check_reachable(body, times, trajectory.sample(times)[:, :2], lower, upper, q_start)

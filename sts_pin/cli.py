@@ -1,98 +1,121 @@
-"""Command line: ``sts-pin simulate --out DIR`` (and ``plot``, ``animate``).
+"""Command line: sts-pin simulate --out DIR (and plot, animate).
 
 Errors print one line naming the parameter and what is allowed, exit with status 2, and leave
-no partial output.
+no partial output; Ctrl-C exits with status 130, leaving nothing behind.
 """
 from __future__ import annotations
 
 import argparse
-import ast
-import dataclasses
 import json
 import sys
 import time
+import warnings
+from importlib import metadata
 
-from .params import LINKS, METHODS, BodyParameters, ParameterError, SimulationConfig, with_seat
+from .params import METHODS, ParameterError, SimulationConfig
+from .paramtree import set_path
 
-
-def _parse_value(text: str):
-    try:
-        return ast.literal_eval(text)
-    except (ValueError, SyntaxError):
-        return text
+#: Options that are shorthands for a parameter path (conflicting with ``--set`` of that path).
+SHORTHANDS = {"method": "solver.method", "rtol": "solver.rtol", "atol": "solver.atol",
+              "dt": "solver.dt", "t_end": "solver.t_end", "fd_jacobian": "solver.analytic_jacobian",
+              "no_seat": "model_a.seat.enabled", "ankle_deg": "initial.ankle_deg",
+              "trajectory": "trajectory_csv"}
 
 
 def apply_override(config: SimulationConfig, assignment: str) -> SimulationConfig:
     """Apply ``path=value`` to a config, e.g. ``model_a.pid.kp=(5e4,4e4,3e4)`` or
-    ``body.hat.mass=50`` (links are addressed by name)."""
+    ``body.hat.mass=50`` (links are addressed by name); the value is parsed as the field's type."""
     if "=" not in assignment:
         raise ParameterError(f"--set expects PATH=VALUE, got {assignment!r}")
     path, text = assignment.split("=", 1)
-    keys = path.strip().split(".")
-    value = _parse_value(text.strip())
+    return set_path(config, path.strip(), text.strip())
 
-    def replace(obj, keys):
-        key = keys[0]
-        if isinstance(obj, BodyParameters) and key in LINKS and len(keys) > 1:
-            links = list(obj.links)
-            links[LINKS.index(key)] = replace(links[LINKS.index(key)], keys[1:])
-            return dataclasses.replace(obj, links=tuple(links))
-        if not dataclasses.is_dataclass(obj) or key not in {f.name for f in dataclasses.fields(obj)}:
-            raise ParameterError(f"--set {path}: unknown parameter {key!r}")
-        if len(keys) == 1:
-            old = getattr(obj, key)
-            new = tuple(value) if isinstance(old, tuple) and isinstance(value, (list, tuple)) else value
-            if isinstance(old, float) and isinstance(new, int) and not isinstance(new, bool):
-                new = float(new)
-            return dataclasses.replace(obj, **{key: new})
-        return dataclasses.replace(obj, **{key: replace(getattr(obj, key), keys[1:])})
 
-    return replace(config, keys)
+def _read_text(path: str, option: str) -> str:
+    try:
+        raw = open(path, "rb").read()
+    except OSError as exc:
+        raise ParameterError(f"{option} {path}: cannot be read ({exc.strerror})") from None
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        raise ParameterError(f"{option} {path}: not a text file") from None
+    if "\0" in text:
+        raise ParameterError(f"{option} {path}: not a text file")
+    return text
 
 
 def load_config(path: str) -> SimulationConfig:
     """A config from a JSON file of parameters, or from a run's ``summary.json``."""
+    text = _read_text(path, "--config")
     try:
-        with open(path) as f:
-            data = json.load(f)
-    except OSError as exc:
-        raise ParameterError(f"--config {path}: cannot be read ({exc.strerror})") from None
+        data = json.loads(text)
     except json.JSONDecodeError as exc:
         raise ParameterError(f"--config {path}: not valid JSON ({exc.msg}, line {exc.lineno})") from None
-    if isinstance(data, dict) and "parameters" in data:
-        data = data["parameters"]
+    if isinstance(data, dict) and "parameters" in data and "solver" in data:
+        data = data["parameters"]  # a run's summary.json
     try:
         return SimulationConfig.from_dict(data)
-    except TypeError as exc:
+    except ParameterError as exc:
         raise ParameterError(f"--config {path}: {exc}") from None
 
 
+def _conflicts(args) -> None:
+    paths = [a.split("=", 1)[0].strip() for a in (args.set or [])]
+    for dest, path in SHORTHANDS.items():
+        given = getattr(args, dest)
+        if given in (None, False):
+            continue
+        flag = "--" + dest.replace("_", "-")
+        clash = [p for p in paths if p == path or (dest == "trajectory" and p.startswith("trajectory"))]
+        if clash:
+            raise ParameterError(f"{flag} conflicts with --set {clash[0]}: give the value once")
+    seen = {}
+    for p in paths:
+        if p in seen:
+            raise ParameterError(f"--set {p} is given twice")
+        seen[p] = True
+
+
 def config_from_args(args) -> SimulationConfig:
+    _conflicts(args)
     config = load_config(args.config) if args.config else SimulationConfig()
-    for assignment in args.set or []:
-        config = apply_override(config, assignment)
-    solver = config.solver
-    changes = {k: v for k, v in (("method", args.method), ("rtol", args.rtol), ("atol", args.atol),
-                                 ("dt", args.dt), ("t_end", args.t_end)) if v is not None}
+    if args.trajectory:  # a CSV replaces the parametric COMB, whatever the config held
+        config = config.replace(trajectory=SimulationConfig().trajectory,
+                                trajectory_csv=args.trajectory, trajectory_csv_sha256=None)
+    flags = {"method": args.method, "rtol": args.rtol, "atol": args.atol, "dt": args.dt,
+             "t_end": args.t_end, "ankle_deg": args.ankle_deg}
     if args.fd_jacobian:
-        changes["analytic_jacobian"] = False
-    config = config.replace(solver=dataclasses.replace(solver, **changes))
+        flags["fd_jacobian"] = False
     if args.no_seat:
-        config = with_seat(config, False)
-    if args.ankle_deg is not None:
-        config = config.replace(initial=dataclasses.replace(config.initial, ankle_deg=args.ankle_deg))
-    if args.trajectory:
-        config = config.replace(trajectory_csv=args.trajectory)
+        flags["no_seat"] = False
+    assignments = [(SHORTHANDS[k], v) for k, v in flags.items() if v is not None]
+    assignments += [tuple(a.split("=", 1)) if "=" in a else (a, None) for a in args.set or []]
+    # Solver fields are applied together: t_end and dt constrain each other.
+    for path, value in sorted(assignments, key=lambda pv: not pv[0].startswith("solver.")):
+        if value is None:
+            raise ParameterError(f"--set expects PATH=VALUE, got {path!r}")
+        config = set_path(config, path.strip(), value.strip() if isinstance(value, str) else value)
     return config
 
 
+def _fmt(value, unit: str = "", digits: int = 3) -> str:
+    return "none" if value is None else f"{value:.{digits}g}{unit}"
+
+
 def _simulate(args) -> int:
+    from .results import check_output_dir
     from .simulate import simulate
 
     config = config_from_args(args)
+    check_output_dir(args.out, args.force)
     start = time.perf_counter()
-    result = simulate(config)
-    out = result.write(args.out)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result = simulate(config)
+    for w in caught:
+        print(f"sts-pin: warning: {w.message}", file=sys.stderr)
+    out = result.write(args.out, force=args.force)
     s = result.summary
     peaks = s["peak_net_torque"]
     print(f"wrote {out}/ ({len(result.time)} samples, {time.perf_counter() - start:.2f} s; "
@@ -101,55 +124,77 @@ def _simulate(args) -> int:
         print(f"  {joint:5s} net torque {p['min_N_m']:8.1f} .. {p['max_N_m']:7.1f} N m, "
               f"max |theta_V - theta_A| {s['max_tracking_error_deg'][joint]:.3f} deg")
     ev = s["events"]
-    print(f"  seat-off {ev['seat_off']} s, end of rise {ev['end_of_rise']} s, "
+    print(f"  seat-off {_fmt(ev['seat_off'], ' s')}, end of rise {_fmt(ev['end_of_rise'], ' s')}, "
           f"max |COM-A - COMB| {s['max_com_tracking_error_m'] * 1e3:.1f} mm")
     behind = s["centre_of_pressure"]["behind_heel_intervals"]
     if behind:
         spans = ", ".join(f"{a:.2f}-{b:.2f} s" for a, b in behind)
         print(f"  WARNING: centre of pressure behind the heel during {spans} "
               f"(max x = {s['centre_of_pressure']['max_cop_x_m']:.3f} m); a real foot would tip")
+    outcome = s["outcome"]
+    if not outcome["stood_up"]:
+        print("sts-pin: warning: the body did not stand up: " + "; ".join(outcome["reasons"]),
+              file=sys.stderr)
     return 0
 
 
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, status 2, as every other error
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="sts-pin", description=__doc__.splitlines()[0])
-    sub = parser.add_subparsers(dest="command", required=True)
-    sim = sub.add_parser("simulate", help="run a sit-to-stand and write CSVs, summary.json, .mot/.sto")
-    sim.add_argument("--out", required=True, help="output folder")
-    sim.add_argument("--no-seat", action="store_true", help="the thesis's seat-less model")
+    parser = _Parser(prog="sts-pin",
+                     description="Sit-to-stand simulator after the thesis's model-V / model-A "
+                                 "(see README.md). Subcommands write CSVs, figures and animations.")
+    try:
+        version = metadata.version("sts_pin")
+    except metadata.PackageNotFoundError:  # pragma: no cover - running from a source tree
+        version = "unknown"
+    parser.add_argument("--version", action="version", version=f"sts-pin {version}")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    sim = sub.add_parser("simulate", help="run a sit-to-stand and write CSVs, summary.json, .mot/.sto",
+                         description="Run a sit-to-stand and write joint_angles.csv, "
+                                     "joint_torques.csv, com.csv, summary.json, motion.mot and "
+                                     "moments.sto into --out.")
+    sim.add_argument("--out", required=True, help="output folder (must not exist or be empty, unless --force)")
+    sim.add_argument("--force", action="store_true",
+                     help="replace an existing sts-pin output folder as a whole, once the run succeeded")
+    sim.add_argument("--no-seat", action="store_true", help="the thesis's seat-less model (model_a.seat.enabled=false)")
     sim.add_argument("--method", choices=METHODS, default=None, help="scipy solve_ivp method (default LSODA)")
-    sim.add_argument("--rtol", type=float, default=None, help="relative tolerance (default 1e-6)")
-    sim.add_argument("--atol", type=float, default=None, help="absolute tolerance (default 1e-6)")
+    sim.add_argument("--rtol", type=float, default=None, help="relative tolerance, 1e-12 to 1e-2 (default 1e-6)")
+    sim.add_argument("--atol", type=float, default=None, help="absolute tolerance, 1e-12 to 1e-2 (default 1e-6)")
     sim.add_argument("--dt", type=float, default=None, help="output sampling interval, s (default 0.01)")
-    sim.add_argument("--t-end", type=float, default=None, help="end time, s (default 4)")
+    sim.add_argument("--t-end", type=float, default=None, help="end time, s, up to 600 (default 4)")
     sim.add_argument("--fd-jacobian", action="store_true", help="let scipy difference the Jacobian")
-    sim.add_argument("--trajectory", metavar="CSV", help="COMB from a time,x,y file (s, m)")
+    sim.add_argument("--trajectory", metavar="CSV",
+                     help="COMB from a time,x,y file (s, m) covering 0 to t-end, at rest at both ends")
     sim.add_argument("--ankle-deg", type=float, default=None,
-                     help="seated ankle angle that picks the initial posture (default 90)")
+                     help="seated ankle angle that picks the initial posture (default 90; with the "
+                          "thesis's body and COMB the seated postures run from 83.94 to 90)")
     sim.add_argument("--config", metavar="JSON",
                      help="start from these parameters (a JSON file, or a run's summary.json to repeat it)")
     sim.add_argument("--set", action="append", metavar="PATH=VALUE",
                      help="override any parameter, e.g. model_a.pid.kp='(5e4,4e4,3e4)' or body.hat.mass=50")
     sim.set_defaults(func=_simulate)
-    try:
-        from .viz.cli import register
-    except ImportError:  # pragma: no cover - viz is part of the package
-        register = None
-    if register is not None:
-        register(sub)
+    from .viz.cli import register
+    register(sub)
     return parser
 
 
 def main(argv=None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    from .simulate import SimulationError
+    from .solve import SimulationError
 
     try:
+        parser = build_parser()
+        args = parser.parse_args(argv)
         return args.func(args)
     except (ParameterError, SimulationError) as exc:
         print(f"sts-pin: error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print("sts-pin: interrupted", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

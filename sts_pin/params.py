@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import typing
 from dataclasses import dataclass
 from typing import Any
 
@@ -21,29 +20,53 @@ LINKS = ("foot", "shank", "thigh", "hat")
 
 
 class ParameterError(ValueError):
-    """A parameter outside its allowed range; the message names it and the range."""
+    """A parameter outside its allowed range; the message names it and the range.
+
+    Messages raised inside a parameter dataclass name the field locally (``stiffness must be
+    ...``); the parameter tree (:mod:`sts_pin.paramtree`) prefixes the full dotted path that
+    ``--set`` takes (``model_a.seat.stiffness must be ...``).
+    """
 
 
-def _positive(name: str, value: float) -> None:
-    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-        raise ParameterError(f"{name} must be a finite number > 0, got {value!r}")
+def _number(name: str, value) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ParameterError(f"{name} must be a finite number, got {value!r}")
+    return float(value)
 
 
-def _non_negative(name: str, value: float) -> None:
-    if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
-        raise ParameterError(f"{name} must be a finite number >= 0, got {value!r}")
+def _in_range(name: str, value, lo: float | None = None, hi: float | None = None,
+              unit: str = "", lo_open: bool = False) -> None:
+    """``value`` must be finite and within [lo, hi] (``(lo, hi]`` with ``lo_open``)."""
+    v = _number(name, value)
+    low_ok = lo is None or (v > lo if lo_open else v >= lo)
+    if not (low_ok and (hi is None or v <= hi)):
+        left = "(" if lo_open else "["
+        span = f"{left}{'-inf' if lo is None else f'{lo:g}'}, {'inf' if hi is None else f'{hi:g}'}]"
+        raise ParameterError(f"{name} must be in {span}{' ' + unit if unit else ''}, got {value!r}")
+
+
+def _positive(name: str, value: float, hi: float | None = None, unit: str = "") -> None:
+    _in_range(name, value, 0.0, hi, unit, lo_open=True)
+
+
+def _non_negative(name: str, value: float, hi: float | None = None, unit: str = "") -> None:
+    _in_range(name, value, 0.0, hi, unit)
 
 
 def _finite(name: str, value: float) -> None:
-    if not (isinstance(value, (int, float)) and math.isfinite(value)):
-        raise ParameterError(f"{name} must be a finite number, got {value!r}")
+    _number(name, value)
 
 
-def _per_joint(name: str, values: tuple, check) -> None:
-    if len(values) != 3:
-        raise ParameterError(f"{name} needs 3 values (ankle, knee, hip), got {len(values)}")
+def _per_joint(name: str, values: tuple, check, *args) -> None:
+    if not isinstance(values, tuple) or len(values) != 3:
+        n = len(values) if isinstance(values, tuple) else type(values).__name__
+        raise ParameterError(f"{name} needs 3 values (ankle, knee, hip), got {n}")
     for joint, value in zip(JOINTS, values):
-        check(f"{name}[{joint}]", value)
+        check(f"{name}[{joint}]", value, *args)
+
+
+def _angle(name: str, value) -> None:
+    _in_range(name, value, -180.0, 180.0, "deg")
 
 
 @dataclass(frozen=True)
@@ -64,13 +87,17 @@ class Link:
     """(Ixx, Iyy, Izz, Ixy, Ixz, Iyz) about the COM in the body frame, kg m² (Table 1)."""
 
     def __post_init__(self) -> None:
-        _positive(f"body.{self.name}.mass", self.mass)
-        _positive(f"body.{self.name}.length", self.length)
-        _finite(f"body.{self.name}.com_x", self.com_x)
-        if len(self.inertia) != 6:
-            raise ParameterError(f"body.{self.name}.inertia needs 6 values (Ixx, Iyy, Izz, Ixy, Ixz, Iyz)")
+        if self.name not in LINKS:
+            raise ParameterError(f"name must be one of {', '.join(LINKS)}, got {self.name!r}")
+        _positive("mass", self.mass, 500.0, "kg")
+        _positive("length", self.length, 3.0, "m")
+        _in_range("com_x", self.com_x, -self.length, 2.0 * self.length, "m")
+        if not isinstance(self.inertia, tuple) or len(self.inertia) != 6:
+            raise ParameterError("inertia needs 6 values (Ixx, Iyy, Izz, Ixy, Ixz, Iyz) in kg m²")
         for label, value in zip(("Ixx", "Iyy", "Izz"), self.inertia[:3]):
-            _positive(f"body.{self.name}.inertia.{label}", value)
+            _positive(f"inertia[{label}]", value, 100.0, "kg m²")
+        for label, value in zip(("Ixy", "Ixz", "Iyz"), self.inertia[3:]):
+            _in_range(f"inertia[{label}]", value, -100.0, 100.0, "kg m²")
 
 
 # Table 1. Masses are Dumas (2007) male fractions of a 72.6 kg subject: the chain is the HAT on
@@ -97,10 +124,10 @@ class BodyParameters:
     """Magnitude of gravity, m/s², acting along −y."""
 
     def __post_init__(self) -> None:
-        if tuple(link.name for link in self.links) != LINKS:
+        if tuple(getattr(link, "name", None) for link in self.links) != LINKS:
             raise ParameterError(f"links must be named {LINKS} in that order")
-        _positive("subject_mass", self.subject_mass)
-        _positive("gravity", self.gravity)
+        _in_range("subject_mass", self.subject_mass, 20.0, 250.0, "kg")
+        _positive("gravity", self.gravity, 30.0, "m/s²")
 
     @property
     def total_mass(self) -> float:
@@ -121,22 +148,20 @@ class JointLimits:
     """Upper limit of (ankle, knee, hip), degrees."""
     max_deformation_deg: tuple[float, float, float]
     """Maximum permissible cushion deformation beyond either limit, degrees."""
-    name: str = "limits"
 
     def __post_init__(self) -> None:
-        _per_joint(f"{self.name}.min_deg", self.min_deg, _finite)
-        _per_joint(f"{self.name}.max_deg", self.max_deg, _finite)
-        _per_joint(f"{self.name}.max_deformation_deg", self.max_deformation_deg, _positive)
+        _per_joint("min_deg", self.min_deg, _angle)
+        _per_joint("max_deg", self.max_deg, _angle)
+        _per_joint("max_deformation_deg", self.max_deformation_deg, _positive, 45.0, "deg")
         for joint, lo, hi in zip(JOINTS, self.min_deg, self.max_deg):
             if not lo < hi:
-                raise ParameterError(
-                    f"{self.name}[{joint}]: min_deg ({lo}) must be < max_deg ({hi})")
+                raise ParameterError(f"min_deg[{joint}] ({lo:g}) must be < max_deg[{joint}] ({hi:g})")
 
 
 # Table 5, model-V (physiological and motion-related constraints, Soni & Vaz 2021).
-TABLE5_MODEL_V = JointLimits((78.0, -100.0, 0.0), (90.0, 0.0, 117.0), (6.0, 4.0, 8.0), "model_v.limits")
+TABLE5_MODEL_V = JointLimits((78.0, -100.0, 0.0), (90.0, 0.0, 117.0), (6.0, 4.0, 8.0))
 # Table 5, model-A (physiological constraints only, Roaas & Andersson 1982).
-TABLE5_MODEL_A = JointLimits((50.0, -143.0, -10.0), (106.0, 0.0, 130.0), (6.0, 4.0, 8.0), "model_a.limits")
+TABLE5_MODEL_A = JointLimits((50.0, -143.0, -10.0), (106.0, 0.0, 130.0), (6.0, 4.0, 8.0))
 
 
 @dataclass(frozen=True)
@@ -152,10 +177,9 @@ class CushionParameters:
     (C¹), dimensionless; the solve stops with an error at 1.0 (DESIGN.md §3)."""
 
     def __post_init__(self) -> None:
-        _non_negative("cushion.stiffness", self.stiffness)
-        _non_negative("cushion.damping", self.damping)
-        if not (0.0 < self.tangent_from < 1.0):
-            raise ParameterError(f"cushion.tangent_from must be in (0, 1), got {self.tangent_from!r}")
+        _non_negative("stiffness", self.stiffness, 1e4, "N m")
+        _non_negative("damping", self.damping, 1e4, "N m s/rad")
+        _in_range("tangent_from", self.tangent_from, 0.5, 0.999)
 
 
 @dataclass(frozen=True)
@@ -172,9 +196,9 @@ class ModelVParameters:
     cushion: CushionParameters = CushionParameters()
 
     def __post_init__(self) -> None:
-        _non_negative("model_v.com_stiffness", self.com_stiffness)
-        _non_negative("model_v.com_damping", self.com_damping)
-        _per_joint("model_v.learned_damping", self.learned_damping, _non_negative)
+        _positive("com_stiffness", self.com_stiffness, 1e8, "N/m")
+        _non_negative("com_damping", self.com_damping, 1e7, "N s/m")
+        _per_joint("learned_damping", self.learned_damping, _non_negative, 1e4, "N m s/rad")
 
 
 @dataclass(frozen=True)
@@ -189,9 +213,9 @@ class PIDGains:
     """Integral gain Se of (ankle, knee, hip), N m/(rad s) (Table 6; DESIGN.md §3)."""
 
     def __post_init__(self) -> None:
-        _per_joint("model_a.pid.kp", self.kp, _non_negative)
-        _per_joint("model_a.pid.kd", self.kd, _non_negative)
-        _per_joint("model_a.pid.ki", self.ki, _non_negative)
+        _per_joint("kp", self.kp, _non_negative, 1e7, "N m/rad")
+        _per_joint("kd", self.kd, _non_negative, 1e6, "N m s/rad")
+        _per_joint("ki", self.ki, _non_negative, 1e7, "N m/(rad s)")
 
 
 @dataclass(frozen=True)
@@ -199,14 +223,17 @@ class SeatParameters:
     """Unilateral compliant seat under model-A's hip joint centre (DESIGN.md §3; not in the thesis)."""
 
     enabled: bool = True
+    """Whether the seat is there (``--no-seat`` switches it off: the thesis's seat-less model)."""
     stiffness: float = 2e5
     """Vertical stiffness, N/m."""
     damping: float = 2e3
     """Vertical damping, N s/m; the damper never pulls: F = max(0, k δ − c ẏ) while δ > 0."""
 
     def __post_init__(self) -> None:
-        _positive("seat.stiffness", self.stiffness)
-        _non_negative("seat.damping", self.damping)
+        if not isinstance(self.enabled, bool):
+            raise ParameterError(f"enabled must be true or false, got {self.enabled!r}")
+        _positive("stiffness", self.stiffness, 1e8, "N/m")
+        _non_negative("damping", self.damping, 1e6, "N s/m")
 
 
 @dataclass(frozen=True)
@@ -221,7 +248,7 @@ class ModelAParameters:
     seat: SeatParameters = SeatParameters()
 
     def __post_init__(self) -> None:
-        _per_joint("model_a.physiological_damping", self.physiological_damping, _non_negative)
+        _per_joint("physiological_damping", self.physiological_damping, _non_negative, 1e4, "N m s/rad")
 
 
 @dataclass(frozen=True)
@@ -246,17 +273,21 @@ class TrajectoryParameters:
     """Fractions of ``duration`` over which y moves, dimensionless."""
 
     def __post_init__(self) -> None:
-        for name, point in (("trajectory.start", self.start), ("trajectory.end", self.end)):
-            if len(point) != 2:
+        for name, point in (("start", self.start), ("end", self.end)):
+            if not isinstance(point, tuple) or len(point) != 2:
                 raise ParameterError(f"{name} needs (x, y) in m")
-            for value in point:
-                _finite(name, value)
-        _non_negative("trajectory.start_time", self.start_time)
-        _positive("trajectory.duration", self.duration)
-        for name, (a, b) in (("trajectory.x_window", self.x_window),
-                             ("trajectory.y_window", self.y_window)):
+            _in_range(f"{name}[x]", point[0], -2.0, 2.0, "m")
+            _in_range(f"{name}[y]", point[1], 0.0, 3.0, "m")
+        _non_negative("start_time", self.start_time, 600.0, "s")
+        _positive("duration", self.duration, 600.0, "s")
+        for name, window in (("x_window", self.x_window), ("y_window", self.y_window)):
+            if not isinstance(window, tuple) or len(window) != 2:
+                raise ParameterError(f"{name} needs (start, end) as fractions of the duration")
+            for value in window:
+                _number(name, value)
+            a, b = window
             if not (0.0 <= a < b <= 1.0):
-                raise ParameterError(f"{name} must satisfy 0 <= start < end <= 1, got ({a}, {b})")
+                raise ParameterError(f"{name} must satisfy 0 <= start < end <= 1, got ({a:g}, {b:g})")
 
 
 @dataclass(frozen=True)
@@ -267,7 +298,7 @@ class InitialPosture:
     """Seated ankle angle, degrees (default 90°: shank vertical); knee and hip follow by IK."""
 
     def __post_init__(self) -> None:
-        _finite("initial.ankle_deg", self.ankle_deg)
+        _angle("ankle_deg", self.ankle_deg)
 
 
 @dataclass(frozen=True)
@@ -279,39 +310,70 @@ class FootParameters:
     ankle x + this."""
 
     def __post_init__(self) -> None:
-        _non_negative("foot.heel_behind_ankle", self.heel_behind_ankle)
+        _non_negative("heel_behind_ankle", self.heel_behind_ankle, 0.5, "m")
 
 
 METHODS = ("LSODA", "BDF", "Radau", "RK45", "RK23", "DOP853")
 
 
+MAX_SAMPLES = 200_001
+"""Most output samples a run may ask for (``solver.t_end / solver.dt + 1``)."""
+
+
 @dataclass(frozen=True)
 class SolverParameters:
-    """Time span, output grid and scipy ``solve_ivp`` settings."""
+    """Time span, output grid and scipy ``solve_ivp`` settings, with the solve's budget."""
 
     t_end: float = 4.0
     """End of the run, s (§6.1: simulations are done for 4 s)."""
     dt: float = 0.01
-    """Output sampling interval, s."""
+    """Output sampling interval, s; the grid ends exactly at ``t_end`` (its last step may be
+    shorter). Peaks and events are found on the solver's dense output, not on this grid."""
     method: str = "LSODA"
+    """scipy ``solve_ivp`` method; LSODA, BDF and Radau are implicit (the system is stiff)."""
     rtol: float = 1e-6
+    """Relative tolerance, in [1e-12, 1e-2]."""
     atol: float = 1e-6
+    """Absolute tolerance (rad, rad/s, rad s), in [1e-12, 1e-2]."""
     analytic_jacobian: bool = True
+    """Give the implicit methods the analytic Jacobian (else scipy differences the rhs)."""
+    max_rhs_calls: int = 500_000
+    """Budget: the solve stops with an error after this many right-hand-side calls."""
+    max_wall_seconds: float = 300.0
+    """Budget: the solve stops with an error after this much wall-clock time, s."""
 
     def __post_init__(self) -> None:
-        _positive("solver.t_end", self.t_end)
-        _positive("solver.dt", self.dt)
+        _positive("t_end", self.t_end, 600.0, "s")
+        _positive("dt", self.dt, None, "s")
         if self.dt > self.t_end:
-            raise ParameterError(f"solver.dt must be <= t_end ({self.t_end}), got {self.dt}")
+            raise ParameterError(f"dt must be <= t_end ({self.t_end:g} s), got {self.dt!r}")
+        if self.t_end / self.dt + 1 > MAX_SAMPLES:
+            raise ParameterError(f"dt must be >= t_end / {MAX_SAMPLES - 1} = "
+                                 f"{self.t_end / (MAX_SAMPLES - 1):.3g} s (at most {MAX_SAMPLES} "
+                                 f"output samples), got {self.dt!r}")
         if self.method not in METHODS:
-            raise ParameterError(f"solver.method must be one of {', '.join(METHODS)}, got {self.method!r}")
-        _positive("solver.rtol", self.rtol)
-        _positive("solver.atol", self.atol)
+            raise ParameterError(f"method must be one of {', '.join(METHODS)}, got {self.method!r}")
+        _in_range("rtol", self.rtol, 1e-12, 1e-2)
+        _in_range("atol", self.atol, 1e-12, 1e-2)
+        if not isinstance(self.analytic_jacobian, bool):
+            raise ParameterError(f"analytic_jacobian must be true or false, got {self.analytic_jacobian!r}")
+        if isinstance(self.max_rhs_calls, bool) or not isinstance(self.max_rhs_calls, int):
+            raise ParameterError(f"max_rhs_calls must be an integer, got {self.max_rhs_calls!r}")
+        _in_range("max_rhs_calls", self.max_rhs_calls, 1000, 1e9)
+        _positive("max_wall_seconds", self.max_wall_seconds, 86400.0, "s")
+
+    @property
+    def implicit(self) -> bool:
+        return self.method in ("LSODA", "BDF", "Radau")
 
 
 @dataclass(frozen=True)
 class SimulationConfig:
-    """Everything a run depends on; ``simulate(SimulationConfig())`` is the default sit-to-stand."""
+    """Everything a run depends on; ``simulate(SimulationConfig())`` is the default sit-to-stand.
+
+    Every field is reachable by its dotted path (``model_a.seat.stiffness``) from the CLI's
+    ``--set``, from JSON configs and from ``summary.json["parameters"]`` (:mod:`sts_pin.paramtree`).
+    """
 
     body: BodyParameters = BodyParameters()
     model_v: ModelVParameters = ModelVParameters()
@@ -322,38 +384,36 @@ class SimulationConfig:
     solver: SolverParameters = SolverParameters()
     trajectory_csv: str | None = None
     """Optional path of a user ``time,x,y`` COMB file (s, m); replaces ``trajectory`` when set."""
+    trajectory_csv_sha256: str | None = None
+    """SHA-256 of that file; when set, a file whose content differs is refused (replays)."""
+
+    def __post_init__(self) -> None:
+        if self.trajectory_csv is None:
+            if self.trajectory_csv_sha256 is not None:
+                raise ParameterError("trajectory_csv_sha256 is set but trajectory_csv is not")
+            if self.trajectory.start_time >= self.solver.t_end:
+                raise ParameterError(
+                    f"trajectory.start_time ({self.trajectory.start_time:g} s) must be before the "
+                    f"end of the run, solver.t_end ({self.solver.t_end:g} s)")
+        elif self.trajectory != TrajectoryParameters():
+            raise ParameterError("trajectory.* and trajectory_csv exclude each other: the CSV "
+                                 "replaces the parametric COMB")
 
     def replace(self, **changes: Any) -> "SimulationConfig":
         return dataclasses.replace(self, **changes)
 
     def to_dict(self) -> dict:
-        return dataclasses.asdict(self)
+        """Every parameter as plain data; the parametric COMB is null when a CSV replaces it."""
+        data = dataclasses.asdict(self)
+        if self.trajectory_csv is not None:
+            data["trajectory"] = None
+        return data
 
     @classmethod
     def from_dict(cls, data: dict) -> "SimulationConfig":
-        """The inverse of :meth:`to_dict` (e.g. ``summary.json["parameters"]``); validates."""
-        return _from_dict(cls, data)
-
-
-def _from_dict(cls, data):
-    if not isinstance(data, dict):
-        raise ParameterError(f"{cls.__name__}: expected a mapping, got {type(data).__name__}")
-    hints = typing.get_type_hints(cls)
-    known = {f.name for f in dataclasses.fields(cls)}
-    unknown = set(data) - known
-    if unknown:
-        raise ParameterError(f"{cls.__name__}: unknown parameter(s) {', '.join(sorted(unknown))}")
-    kwargs = {}
-    for name, value in data.items():
-        kind = hints[name]
-        if dataclasses.is_dataclass(kind):
-            value = _from_dict(kind, value)
-        elif name == "links":
-            value = tuple(_from_dict(Link, item) for item in value)
-        elif isinstance(value, list):
-            value = tuple(value)
-        kwargs[name] = value
-    return cls(**kwargs)
+        """The inverse of :meth:`to_dict` (e.g. ``summary.json["parameters"]``); typed and validated."""
+        from .paramtree import from_dict
+        return from_dict(cls, data)
 
 
 def with_seat(config: SimulationConfig, enabled: bool) -> SimulationConfig:

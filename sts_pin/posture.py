@@ -96,3 +96,22 @@ def check_reachable(body: Body, times: np.ndarray, targets: np.ndarray, lower: n
             raise UnreachableError(
                 f"trajectory: COMB ({target[0]:.4f}, {target[1]:.4f}) m at t = {t:.3f} s is unreachable "
                 f"within the model-V limits plus their maximum deformations (closest COM {err * 1e3:.1f} mm away)")
+
+
+def closest_posture(body: Body, target: np.ndarray, lower: np.ndarray, upper: np.ndarray,
+                    guesses: tuple = ()) -> PostureSolution:
+    """The posture within [lower, upper] whose COM comes closest to ``target`` (any ankle)."""
+    # bent seeds: near the straight knee the COM's height is singular and the search stalls
+    seeds = list(guesses) + [np.radians([90.0, -90.0, 100.0]), np.radians([88.0, -15.0, 15.0]),
+                             0.5 * (lower + upper)]
+    best = None
+    for seed in seeds:
+        x0 = np.clip(np.asarray(seed, dtype=float), lower + 1e-9, upper - 1e-9)
+        sol = least_squares(lambda q: body.com(q) - target, x0, jac=lambda q: body.com_jacobian(q)[1],
+                            bounds=(lower, upper), xtol=1e-14, ftol=1e-14, gtol=1e-14)
+        trial = PostureSolution(sol.x, float(np.linalg.norm(body.com(sol.x) - target)))
+        if best is None or trial.residual < best.residual:
+            best = trial
+        if best.residual < 1e-9:
+            break
+    return best

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .params import JOINTS
+from .params import JOINTS, ParameterError
 from .tables import FILES, Tables, write_csv
 
 
@@ -54,10 +54,6 @@ class Result:
     cushion_a: np.ndarray
     summary: dict = field(default_factory=dict)
 
-    def state(self, label: str) -> np.ndarray:
-        """One state's time series, by label."""
-        return self.states[:, self.state_labels.index(label)]
-
     def tables(self) -> Tables:
         deg = np.degrees
         angles = {"time": self.time}
@@ -80,15 +76,24 @@ class Result:
                "cop_x": self.cop_x}
         return Tables(angles=angles, torques=torques, com=com, summary=self.summary)
 
-    def write(self, directory: str | Path) -> Path:
+    def state(self, label: str) -> np.ndarray:
+        """One state's time series, by label (``result.state_labels`` lists them)."""
+        try:
+            return self.states[:, self.state_labels.index(label)]
+        except ValueError:
+            raise KeyError(f"no state {label!r}; the states are: {', '.join(self.state_labels)}") from None
+
+    def write(self, directory: str | Path, force: bool = False) -> Path:
         """Write the CSVs, ``summary.json`` and the OpenSim files into ``directory``.
 
-        Everything goes into a temporary folder beside it first and is moved in only once all of
-        it has been written, so a failure leaves no partial output.
+        Everything goes into a temporary folder beside it first, which replaces ``directory``
+        as a whole only once all of it has been written, so a failure or Ctrl-C leaves no
+        partial output. An existing non-empty folder is refused unless ``force`` (and even
+        then only an sts-pin output folder is replaced).
         """
         from . import opensim
 
-        directory = Path(directory)
+        directory = check_output_dir(directory, force)
         directory.parent.mkdir(parents=True, exist_ok=True)
         tables = self.tables()
         tmp = Path(tempfile.mkdtemp(prefix=f".{directory.name}.", dir=directory.parent))
@@ -97,67 +102,101 @@ class Result:
                 write_csv(tmp / name, columns, getattr(tables, key))
             opensim.write_mot(tmp / "motion.mot", tables)
             opensim.write_sto(tmp / "moments.sto", tables)
-            (tmp / "summary.json").write_text(json.dumps(_jsonable(self.summary), indent=2) + "\n")
-            if not directory.exists():
-                os.replace(tmp, directory)
-            else:
-                for f in tmp.iterdir():
-                    os.replace(f, directory / f.name)
-                tmp.rmdir()
+            (tmp / "summary.json").write_text(json.dumps(summary_json(self.summary), indent=2) + "\n")
+            replace_dir(tmp, directory)
+        except OSError as exc:
+            raise OutputError(f"--out {directory}: writing failed ({exc.strerror or exc})") from None
         finally:
             if tmp.exists():
                 shutil.rmtree(tmp, ignore_errors=True)
         return directory
 
 
-def _jsonable(obj):
+class OutputError(ParameterError):
+    """An output path that cannot be written; the message names the option and the path."""
+
+
+def check_output_dir(directory: str | Path, force: bool = False, option: str = "--out") -> Path:
+    """``directory`` as a Path if a run may write there (checked before the run)."""
+    d = Path(directory).expanduser().absolute()
+    if d.exists() or d.is_symlink():
+        if not d.is_dir():
+            raise OutputError(f"{option} {directory}: exists and is not a folder")
+        if any(d.iterdir()):
+            if not force:
+                raise OutputError(f"{option} {directory}: the folder exists and is not empty; "
+                                  f"use --force to replace it")
+            if not (d / "summary.json").is_file():
+                raise OutputError(f"{option} {directory}: not an sts-pin output folder (no "
+                                  f"summary.json); refusing to replace it, even with --force")
+    parent = d.parent
+    while not parent.exists():
+        parent = parent.parent
+    if not parent.is_dir():
+        raise OutputError(f"{option} {directory}: {parent} is a file, not a folder")
+    try:
+        probe = tempfile.mkdtemp(prefix=".sts-pin-probe.", dir=parent)
+        os.rmdir(probe)
+    except OSError as exc:
+        raise OutputError(f"{option} {directory}: cannot write in {parent} ({exc.strerror})") from None
+    return d
+
+
+def replace_dir(tmp: Path, directory: Path) -> None:
+    """Move the finished folder ``tmp`` to ``directory``, replacing what is there as a whole.
+
+    ``tempfile.mkdtemp`` makes 0700 folders; the result gets the mode the umask gives.
+    """
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o777 & ~umask)
+    old = None
+    if directory.exists():
+        old = Path(tempfile.mkdtemp(prefix=f".{directory.name}.old.", dir=directory.parent))
+        os.rmdir(old)
+        os.replace(directory, old)
+    os.replace(tmp, directory)
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True)
+
+
+def summary_json(summary: dict) -> dict:
+    """``summary`` as JSON data: measured values at 10 significant digits (as in the CSVs),
+    parameters at full precision so that ``--config summary.json`` repeats the run exactly."""
+    data = {k: _jsonable(v, digits=10) for k, v in summary.items() if k != "parameters"}
+    if "parameters" in summary:
+        data["parameters"] = _jsonable(summary["parameters"], digits=None)
+    return data
+
+
+def _jsonable(obj, digits: int | None = 10):
     if isinstance(obj, dict):
-        return {str(k): _jsonable(v) for k, v in obj.items()}
+        return {str(k): _jsonable(v, digits) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
-        return [_jsonable(v) for v in obj]
+        return [_jsonable(v, digits) for v in obj]
     if isinstance(obj, np.ndarray):
-        return _jsonable(obj.tolist())
+        return _jsonable(obj.tolist(), digits)
+    if isinstance(obj, (bool, np.bool_)):
+        return bool(obj)
     if isinstance(obj, (np.floating, float)):
-        return None if not math.isfinite(float(obj)) else float(obj)
+        value = float(obj)
+        if not math.isfinite(value):
+            return None
+        return (float(f"{value:.{digits}g}") if digits else value) + 0.0  # no float noise, no -0
     if isinstance(obj, np.integer):
         return int(obj)
-    if isinstance(obj, np.bool_):
-        return bool(obj)
     return obj
 
 
 def label(system, init, sol, stats: dict, config) -> "Result":
-    """The labelled :class:`Result` of a solve: derived torques, forces and the summary."""
-    from .summary import UNLOADED_FORCE, build_summary
+    """The labelled :class:`Result` of a solve: outputs on the grid and the summary."""
+    from .observe import Observer
+    from .summary import build_summary
 
-    t = sol.t
-    X = sol.y.T
-    parts = system.unpack(sol.y)
-    qv, vv, qa, va, z = (parts[k].T for k in ("q_v", "v_v", "q_a", "v_a", "integral"))
-    mv, ma, pid = system.model_v, system.model_a, system.pid
-    n = t.size
-    tau_pid, tau_net = np.empty((n, 3)), np.empty((n, 3))
-    comb, com_v, com_a, com_a_vel, grf = (np.empty((n, 2)) for _ in range(5))
-    seat_force, moment = np.empty(n), np.empty(n)
-    for k in range(n):
-        c = system.trajectory(float(t[k]))
-        comb[k] = c[:2]
-        com_v[k] = mv.body.com(qv[k])
-        c_a, J_a = ma.body.com_jacobian(qa[k])
-        com_a[k], com_a_vel[k] = c_a, J_a @ va[k]
-        tau_pid[k] = pid.output(z[k], qv[k], vv[k], qa[k], va[k])
-        tau_net[k] = ma.net_torque(qa[k], va[k], tau_pid[k])
-        seat_force[k] = ma.seat_force(qa[k], va[k])[0]
-        acc = ma.acceleration(qa[k], va[k], tau_pid[k])
-        grf[k], moment[k] = ma.body.ground_reaction(qa[k], va[k], acc, seat_force[k])
-    loaded = grf[:, 1] >= UNLOADED_FORCE
-    cop_x = np.where(loaded, moment / np.where(loaded, grf[:, 1], 1.0), np.nan)
-    heel = ma.body.ankle_position[0] + config.foot.heel_behind_ankle
-    result = Result(
-        time=t, state_labels=list(system.layout.labels), states=X,
-        angles_v=qv, angles_a=qa, rates_v=vv, rates_a=va, tau_pid=tau_pid, tau_net=tau_net,
-        power_pid=tau_pid * va, power_net=tau_net * va, comb=comb, com_v=com_v, com_a=com_a,
-        com_a_vel=com_a_vel, seat_force=seat_force, grf=grf, cop_x=cop_x,
-        cushion_v=mv.cushion.fraction(qv), cushion_a=ma.cushion.fraction(qa))
-    result.summary = build_summary(result, init, stats, config, heel, loaded)
+    observer = Observer(system)
+    out = observer.series(sol.t, sol.y)
+    out.pop("integral")
+    out.pop("loaded")
+    result = Result(state_labels=list(system.layout.labels), states=sol.y.T, **out)
+    result.summary = build_summary(result, init, stats, config, observer, sol)
     return result

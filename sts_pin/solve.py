@@ -1,7 +1,15 @@
-"""Integrate a built system with scipy's ``solve_ivp``; every failure raises with its time."""
+"""Integrate a built system with scipy's ``solve_ivp``; every failure raises with its time.
+
+The solve keeps scipy's dense output, so outputs on any grid, peaks and events come from the
+same continuous solution (:mod:`sts_pin.summary` finds peaks and events on it, independent of the
+output grid ``solver.dt``). Every solve has a budget (``solver.max_rhs_calls``,
+``solver.max_wall_seconds``); running out of it is an error naming the time reached.
+"""
 from __future__ import annotations
 
 import time as _time
+import warnings
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -18,28 +26,90 @@ class SimulationError(RuntimeError):
         self.time = time
 
 
+class StiffnessWarning(RuntimeWarning):
+    """An explicit method was chosen for this stiff system."""
+
+
+class _OutOfBudget(Exception):
+    def __init__(self, t: float, why: str):
+        super().__init__(why)
+        self.t = t
+        self.why = why
+
+
+@dataclass
+class Solution:
+    """A successful solve: states on the output grid, at the solver's own steps, and dense."""
+
+    t: np.ndarray
+    """Output grid, s (uniform ``solver.dt`` from 0, ending exactly at ``solver.t_end``)."""
+    y: np.ndarray
+    """States on the grid, n_states × n_grid."""
+    t_steps: np.ndarray
+    """The solver's own step times, s (independent of the output grid)."""
+    y_steps: np.ndarray
+    """States at those steps, n_states × n_steps."""
+    dense: object
+    """scipy ``OdeSolution``: ``dense(t)`` is the state at any t in [0, t_end]."""
+
+
 def output_grid(config: SimulationConfig) -> np.ndarray:
-    n = int(round(config.solver.t_end / config.solver.dt))
-    grid = np.linspace(0.0, n * config.solver.dt, n + 1)
-    return grid[grid <= config.solver.t_end + 1e-12]
+    """0, dt, 2 dt, … and ``t_end`` itself as the last sample (its step may be shorter)."""
+    s = config.solver
+    n = int(np.floor(s.t_end / s.dt * (1 + 1e-12)))
+    grid = np.arange(n + 1) * s.dt
+    if s.t_end - grid[-1] > 1e-9 * s.t_end:
+        grid = np.append(grid, s.t_end)
+    else:
+        grid[-1] = s.t_end
+    return grid
 
 
-def solve(system: System, x0: np.ndarray, config: SimulationConfig):
+def _explicit_warning(method: str) -> str:
+    return (f"solver.method {method} is explicit, but this system is stiff (COM PD and PID "
+            f"gains of 1e4-1e6): expect 60-110 thousand rhs calls per 4 s where LSODA needs "
+            f"about 800; prefer LSODA, BDF or Radau")
+
+
+def solve(system: System, x0: np.ndarray, config: SimulationConfig) -> tuple[Solution, dict]:
     """Integrate with ``solve_ivp``; raise :class:`SimulationError` on any failure."""
     s = config.solver
     grid = output_grid(config)
+    if not s.implicit:
+        warnings.warn(_explicit_warning(s.method), StiffnessWarning, stacklevel=2)
 
     def limit(t, x):
         return system.limit_margin(t, x)
     limit.terminal = True
     limit.direction = -1
 
-    jac = system.jacobian if s.analytic_jacobian and s.method in ("LSODA", "BDF", "Radau") else None
     system.n_rhs = system.n_jac = 0
     start = _time.perf_counter()
-    with np.errstate(all="ignore"):
-        sol = solve_ivp(system.rhs, (0.0, grid[-1]), x0, method=s.method, t_eval=grid, jac=jac,
-                        rtol=s.rtol, atol=s.atol, events=limit)
+    deadline = start + s.max_wall_seconds
+
+    def rhs(t, x):
+        n = system.n_rhs
+        if n >= s.max_rhs_calls:
+            raise _OutOfBudget(t, f"{s.max_rhs_calls} rhs calls (solver.max_rhs_calls)")
+        if n % 128 == 0 and _time.perf_counter() > deadline:
+            raise _OutOfBudget(t, f"{s.max_wall_seconds:g} s of wall time (solver.max_wall_seconds)")
+        return system.rhs(t, x)
+
+    options = {}
+    if s.implicit and s.analytic_jacobian:
+        options["jac"] = system.jacobian
+    try:
+        with np.errstate(all="ignore"):
+            sol = solve_ivp(rhs, (0.0, float(grid[-1])), x0, method=s.method, dense_output=True,
+                            rtol=s.rtol, atol=s.atol, events=limit, **options)
+    except _OutOfBudget as exc:
+        hint = ("the explicit method is stepping through a stiff system: use LSODA, BDF or Radau"
+                if not s.implicit else
+                "the system may be far too stiff or unstable for these parameters (gains, "
+                "stiffnesses, damping), or the tolerances too tight")
+        raise SimulationError(
+            f"solve stopped at t = {exc.t:.4f} s of {s.t_end:g} s: it used up its budget of "
+            f"{exc.why}; {hint}", float(exc.t)) from None
     wall = _time.perf_counter() - start
     if sol.status == 1:
         t_hit = float(sol.t_events[0][0])
@@ -54,11 +124,12 @@ def solve(system: System, x0: np.ndarray, config: SimulationConfig):
     if bad.any():
         t_bad = float(sol.t[np.argmax(bad)])
         raise SimulationError(f"solver {s.method} produced non-finite states at t = {t_bad:.4f} s", t_bad)
-    if sol.t.size != grid.size:
-        t_last = float(sol.t[-1]) if sol.t.size else 0.0
-        raise SimulationError(f"solver {s.method} stopped early at t = {t_last:.4f} s", t_last)
+    if sol.t[-1] < grid[-1] - 1e-12:
+        raise SimulationError(f"solver {s.method} stopped early at t = {sol.t[-1]:.4f} s", float(sol.t[-1]))
+    y_grid = sol.sol(grid)
+    y_grid[:, 0] = x0  # the grid's first sample is the initial state itself
     stats = {"method": s.method, "rtol": s.rtol, "atol": s.atol,
-             "analytic_jacobian": jac is not None, "nfev": system.n_rhs,
-             "njev": system.n_jac if jac is not None else int(sol.njev), "nlu": int(sol.nlu),
-             "solver_nfev": int(sol.nfev), "wall_seconds": wall}
-    return sol, stats
+             "analytic_jacobian": "jac" in options, "nfev": system.n_rhs,
+             "njev": system.n_jac if "jac" in options else int(sol.njev), "nlu": int(sol.nlu),
+             "solver_nfev": int(sol.nfev), "steps": int(sol.t.size - 1), "wall_seconds": wall}
+    return Solution(grid, y_grid, sol.t, sol.y, sol.sol), stats

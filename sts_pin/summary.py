@@ -1,46 +1,224 @@
-"""The run's ``summary.json``: peaks, events, centre-of-pressure intervals, start, solver, parameters."""
+"""The run's ``summary.json``: peaks, events, centre of pressure, outcome, start, solver, parameters.
+
+Peaks and events are found on the solver's own steps and refined on its dense output (a bounded
+scalar search for a peak, bisection for a crossing), so they do not depend on the output grid
+``solver.dt``.
+"""
 from __future__ import annotations
 
 import numpy as np
+from scipy.optimize import minimize_scalar
 
 from .params import JOINTS, SimulationConfig
 
-UNLOADED_FORCE = 1.0
-"""Below this vertical ground load (N) the centre of pressure is undefined ("foot unloaded")."""
+THESIS_TRACKING_DEG = {"ankle": 1.0, "knee": 3.0, "hip": 4.0}
+"""Approximate tracking errors θ_V − θ_A the thesis reports (§6.2), deg."""
+MOVING_SPEED = 0.02
+"""Below this peak COM speed (m/s) the body is taken not to have moved at all."""
+_TIME_TOL = 1e-6  # s, crossing times
+_PEAK_TOL = 1e-5  # s, peak times
 
 
-def build_summary(r, init, stats, config: SimulationConfig, heel: float, loaded) -> dict:
-    t = r.time
+class Analysis:
+    """Output channels on the solver's steps, with peaks and crossings refined on its dense output.
+
+    A channel is a function of the :class:`~sts_pin.observe.Observer` output dict returning one
+    value per time (e.g. ``lambda o: o["tau_net"][:, 1]``).
+    """
+
+    def __init__(self, observer, sol):
+        self.observer = observer
+        self.dense = sol.dense
+        self.t = np.asarray(sol.t_steps)
+        self.out = observer.series(self.t, sol.y_steps)
+
+    def _value(self, fn, t: float) -> float:
+        return float(fn(self.observer.at(t, self.dense(t)))[0])
+
+    def peak(self, fn, largest: bool = True) -> tuple[float, float]:
+        """(value, time) of the channel's maximum (``largest``) or minimum."""
+        sign = 1.0 if largest else -1.0
+        v = sign * np.asarray(fn(self.out), dtype=float)
+        if not np.isfinite(v).any():
+            return float("nan"), float("nan")
+        i = int(np.nanargmax(v))
+        best, t_best = float(v[i]), float(self.t[i])
+        lo, hi = self.t[max(i - 1, 0)], self.t[min(i + 1, self.t.size - 1)]
+        if hi > lo and np.isfinite(v[max(i - 1, 0)]) and np.isfinite(v[min(i + 1, v.size - 1)]):
+            res = minimize_scalar(lambda s: -sign * self._value(fn, s), bounds=(lo, hi),
+                                  method="bounded", options={"xatol": _PEAK_TOL})
+            if np.isfinite(res.fun) and -res.fun > best:
+                best, t_best = float(-res.fun), float(res.x)
+        return sign * best, t_best
+
+    def _bisect(self, pred, t_false: float, t_true: float) -> float:
+        while t_true - t_false > _TIME_TOL:
+            mid = 0.5 * (t_false + t_true)
+            x = self.dense(mid)
+            if bool(pred(self.observer.at(mid, x))[0]):
+                t_true = mid
+            else:
+                t_false = mid
+        return t_true
+
+    def first(self, pred, after: float = 0.0) -> float | None:
+        """First time at or after ``after`` where the predicate channel holds (None if never)."""
+        mask = np.asarray(pred(self.out), dtype=bool) & (self.t >= after)
+        hits = np.flatnonzero(mask)
+        if not hits.size:
+            return None
+        k = int(hits[0])
+        if k == 0 or self.t[k - 1] < after:
+            if k > 0 and not bool(pred(self.observer.at(after, self.dense(after)))[0]):
+                return self._bisect(pred, after, float(self.t[k]))
+            return float(self.t[k]) if k == 0 else float(after)
+        return self._bisect(pred, float(self.t[k - 1]), float(self.t[k]))
+
+    def intervals(self, pred) -> list[tuple[float, float]]:
+        """[start, end] of each stretch where the predicate holds, ends found by bisection."""
+        mask = np.asarray(pred(self.out), dtype=bool)
+        edges = np.flatnonzero(np.diff(np.concatenate([[0], mask.astype(int), [0]])))
+        out = []
+        for a, b in zip(edges[::2], edges[1::2]):
+            start = float(self.t[a]) if a == 0 else self._bisect(pred, float(self.t[a - 1]), float(self.t[a]))
+            if b >= self.t.size:
+                end = float(self.t[-1])
+            else:
+                end = self._bisect(lambda o: ~np.asarray(pred(o), dtype=bool), float(self.t[b - 1]),
+                                   float(self.t[b]))
+            out.append((start, end))
+        return out
+
+
+def _trunk(o):
+    """HAT inclination from vertical, θ_ankle + θ_knee + θ_hip − 90°, positive forward, deg."""
+    return np.degrees(o["angles_a"].sum(axis=1)) - 90.0
+
+
+def peak_torques(an: Analysis, key: str, subject_mass: float) -> dict:
+    out = {}
+    for i, j in enumerate(JOINTS):
+        hi, t_hi = an.peak(lambda o, i=i: o[key][:, i], True)
+        lo, t_lo = an.peak(lambda o, i=i: o[key][:, i], False)
+        out[j] = {"max_N_m": hi, "max_time": t_hi, "max_N_m_per_kg": hi / subject_mass,
+                  "min_N_m": lo, "min_time": t_lo, "min_N_m_per_kg": lo / subject_mass}
+    return out
+
+
+def sit_to_stand_events(an: Analysis, seat_enabled: bool) -> dict:
+    """Movement onset, seat-off, end of rise, peak COM velocities and peak trunk flexion.
+
+    - onset: first time the COM-A speed exceeds 5 % of its peak (None if it never moves,
+      peak speed under 0.02 m/s);
+    - seat-off: first time after onset with no seat force (None without a seat or contact);
+    - end of rise: first time after the peak vertical COM-A velocity that it falls below 5 % of
+      that peak (None without a rise);
+    - trunk flexion: HAT inclination from vertical, θ_ankle + θ_knee + θ_hip − 90°, positive
+      forward (the person faces −x).
+    """
+    def speed(o):
+        return np.hypot(o["com_a_vel"][:, 0], o["com_a_vel"][:, 1])
+
+    peak_speed, _ = an.peak(speed)
+    moved = peak_speed >= MOVING_SPEED
+    onset = an.first(lambda o: speed(o) > 0.05 * peak_speed) if moved else None
+    seat_off = None
+    if seat_enabled and an.out["seat_force"][0] > 0 and onset is not None:
+        seat_off = an.first(lambda o: o["seat_force"] <= 0.0, after=onset)
+    vy, t_vy = an.peak(lambda o: o["com_a_vel"][:, 1])
+    end_of_rise = None
+    if vy >= MOVING_SPEED:
+        end_of_rise = an.first(lambda o: o["com_a_vel"][:, 1] < 0.05 * vy, after=t_vy)
+    vx, t_vx = an.peak(lambda o: -o["com_a_vel"][:, 0])
+    trunk, t_trunk = an.peak(_trunk)
+    return {
+        "onset": onset,
+        "seat_off": seat_off,
+        "end_of_rise": end_of_rise,
+        "peak_com_speed_m_s": peak_speed,
+        "peak_forward_com_velocity": {"value_m_s": vx, "time": t_vx},
+        "peak_vertical_com_velocity": {"value_m_s": vy, "time": t_vy},
+        "peak_trunk_flexion": {"value_deg": trunk, "time": t_trunk},
+    }
+
+
+def centre_of_pressure(an: Analysis, toe: float, heel: float) -> dict:
+    """Where the centre of pressure leaves the foot [toe, heel] (x, m) while it is loaded."""
+    loaded = an.out["loaded"]
+    return {
+        "foot_toe_x_m": toe, "foot_heel_x_m": heel,
+        "behind_heel_intervals": an.intervals(lambda o: o["loaded"] & (o["cop_x"] > heel)),
+        "ahead_of_toe_intervals": an.intervals(lambda o: o["loaded"] & (o["cop_x"] < toe)),
+        "unloaded_intervals": an.intervals(lambda o: ~o["loaded"]),
+        "max_cop_x_m": an.peak(lambda o: o["cop_x"])[0] if loaded.any() else None,
+        "min_cop_x_m": an.peak(lambda o: o["cop_x"], False)[0] if loaded.any() else None,
+        "note": "the thesis's foot is welded to the ground; a real foot would tip whenever the "
+                "centre of pressure leaves [toe, heel]",
+    }
+
+
+def outcome(summary: dict, an: Analysis, config: SimulationConfig, movement_end: float) -> dict:
+    """Did the body stand up? With the reasons when not."""
+    ev = summary["events"]
+    reasons = []
+    if ev["onset"] is None:
+        reasons.append(f"the body never moved (peak COM speed {ev['peak_com_speed_m_s']:.3g} m/s)")
+    if config.model_a.seat.enabled and ev["seat_off"] is None:
+        reasons.append("the body never left the seat")
+    if ev["end_of_rise"] is None:
+        reasons.append("no rise of the centre of mass was completed")
+    if movement_end > config.solver.t_end:
+        reasons.append(f"the run ends at solver.t_end = {config.solver.t_end:g} s, before COMB "
+                       f"reaches its end at {movement_end:.3g} s")
+    final = np.degrees(an.out["angles_a"][-1])
+    trunk = float(_trunk({"angles_a": an.out["angles_a"][-1:]})[0])
+    upright = abs(final[0] - 90.0) <= 15.0 and final[1] >= -15.0 and abs(trunk) <= 20.0
+    if not upright:
+        reasons.append("the final posture is not upright (ankle %.1f, knee %.1f, hip %.1f deg; "
+                       "trunk %.1f deg from vertical)" % (*final, trunk))
+    end_speed = float(np.hypot(*an.out["com_a_vel"][-1]))
+    if end_speed > 0.05:
+        reasons.append(f"the body is still moving at the end (COM speed {end_speed:.2f} m/s)")
+    tracking = summary["max_tracking_error_deg"]
+    over = [f"{j} {tracking[j]:.2f} > {lim:g}" for j, lim in THESIS_TRACKING_DEG.items() if tracking[j] > lim]
+    if over:
+        reasons.append("joint tracking worse than the thesis's 1/3/4 deg (" + ", ".join(over) + " deg)")
+    com_err = summary["max_com_tracking_error_m"]
+    if com_err > 0.02:
+        reasons.append(f"COM-A strays {com_err * 1e3:.0f} mm from COMB (more than 20 mm)")
+    return {"stood_up": not reasons, "seat_off": ev["seat_off"], "end_of_rise": ev["end_of_rise"],
+            "upright_end": bool(upright), "static_end": end_speed <= 0.05,
+            "tracking_within_thesis": not over, "com_tracking_within_20_mm": com_err <= 0.02,
+            "reasons": reasons}
+
+
+def build_summary(r, init, stats, config: SimulationConfig, observer, sol) -> dict:
+    an = Analysis(observer, sol)
+    system = observer.system
     mass = config.body.subject_mass
-    outside_behind = loaded & (r.cop_x > heel)
-    outside_ahead = loaded & (r.cop_x < 0.0)
-    track = np.degrees(np.abs(r.angles_v - r.angles_a)).max(axis=0)
-    com_err = np.hypot(*(r.com_a - r.comb).T)
     deg = np.degrees
     lo_v, hi_v = init.family
-    return {
+    toe = 0.0
+    heel = float(system.model_a.body.ankle_position[0] + config.foot.heel_behind_ankle)
+    track = {j: deg(an.peak(lambda o, i=i: np.abs(o["angles_v"][:, i] - o["angles_a"][:, i]))[0])
+             for i, j in enumerate(JOINTS)}
+    com_err, _ = an.peak(lambda o: np.hypot(*(o["com_a"] - o["comb"]).T))
+    cushion = {}
+    for key, name in (("cushion_v", "model_v"), ("cushion_a", "model_a")):
+        cushion[name] = {j: (an.peak(lambda o, i=i, key=key: o[key][:, i])[0]
+                             if an.out[key][:, i].any() else 0.0) for i, j in enumerate(JOINTS)}
+    summary = {
         "model": "HAT on one leg of a %.1f kg subject (Table 1 masses are Dumas 2007 fractions); "
                  "rigid joints, foot fixed at GTC" % mass,
         "convention": "x posterior, y up; angles relative about z, CCW positive; standing = ankle 90, "
                       "knee 0, hip 0 deg; positive torque = ankle dorsiflexion, knee extension, hip flexion",
-        "peak_net_torque": peak_torques(t, r.tau_net, mass),
-        "peak_pid_torque": peak_torques(t, r.tau_pid, mass),
-        "max_tracking_error_deg": dict(zip(JOINTS, track.tolist())),
-        "max_com_tracking_error_m": float(com_err.max()),
-        "max_cushion_fraction": {
-            "model_v": dict(zip(JOINTS, r.cushion_v.max(axis=0).tolist())),
-            "model_a": dict(zip(JOINTS, r.cushion_a.max(axis=0).tolist()))},
-        "events": sit_to_stand_events(t, r.com_a, r.com_a_vel, r.seat_force, r.angles_a,
-                                      config.model_a.seat.enabled),
-        "centre_of_pressure": {
-            "foot_toe_x_m": 0.0, "foot_heel_x_m": heel,
-            "behind_heel_intervals": intervals(t, outside_behind),
-            "ahead_of_toe_intervals": intervals(t, outside_ahead),
-            "unloaded_intervals": intervals(t, ~loaded),
-            "max_cop_x_m": float(np.nanmax(r.cop_x)) if loaded.any() else None,
-            "min_cop_x_m": float(np.nanmin(r.cop_x)) if loaded.any() else None,
-            "note": "the thesis's foot is welded to the ground; a real foot would tip whenever the "
-                    "centre of pressure leaves [toe, heel]"},
+        "peak_net_torque": peak_torques(an, "tau_net", mass),
+        "peak_pid_torque": peak_torques(an, "tau_pid", mass),
+        "max_tracking_error_deg": track,
+        "max_com_tracking_error_m": com_err,
+        "max_cushion_fraction": cushion,
+        "events": sit_to_stand_events(an, config.model_a.seat.enabled),
+        "centre_of_pressure": centre_of_pressure(an, toe, heel),
         "initial": {
             "posture_deg": dict(zip(JOINTS, deg(init.q).tolist())),
             "ik_residual_m": init.ik_residual,
@@ -53,65 +231,12 @@ def build_summary(r, init, stats, config: SimulationConfig, heel: float, loaded)
         "final_posture_deg": dict(zip(JOINTS, deg(r.angles_a[-1]).tolist())),
         "seat": {"enabled": config.model_a.seat.enabled, "height_m": init.seat_height,
                  "x_m": init.hip_x},
-        "foot": {"toe_x_m": 0.0, "ankle_x_m": config.body.link("foot").length, "heel_x_m": heel},
+        "foot": {"toe_x_m": toe, "ankle_x_m": float(system.model_a.body.ankle_position[0]),
+                 "heel_x_m": heel},
         "solver": stats,
-        "parameters": config.to_dict(),
     }
-
-
-
-def intervals(time: np.ndarray, mask: np.ndarray) -> list[tuple[float, float]]:
-    """[start, end] times of each run of consecutive True samples."""
-    out = []
-    idx = np.flatnonzero(np.diff(np.concatenate([[0], mask.astype(int), [0]])))
-    for a, b in zip(idx[::2], idx[1::2]):
-        out.append((float(time[a]), float(time[b - 1])))
-    return out
-
-
-def _peak(time, values, fn):
-    i = int(fn(values))
-    return {"value": float(values[i]), "time": float(time[i])}
-
-
-def sit_to_stand_events(time, com_a, com_a_vel, seat_force, angles_a, seat_enabled) -> dict:
-    """Movement onset, seat-off, end of rise, peak COM velocities and peak trunk flexion.
-
-    - onset: first sample where the COM-A speed exceeds 5 % of its peak;
-    - seat-off: first sample after onset with zero seat force (None without a seat or contact);
-    - end of rise: first sample after the peak vertical COM-A velocity where it falls below 5 %
-      of that peak;
-    - trunk flexion: HAT inclination from vertical, θ_ankle + θ_knee + θ_hip − 90°, positive
-      forward (the person faces −x).
-    """
-    speed = np.hypot(com_a_vel[:, 0], com_a_vel[:, 1])
-    onset_i = int(np.argmax(speed > 0.05 * speed.max())) if speed.max() > 0 else 0
-    seat_off = None
-    if seat_enabled and seat_force[0] > 0:
-        off = np.flatnonzero((seat_force <= 0) & (np.arange(len(time)) >= onset_i))
-        seat_off = float(time[off[0]]) if off.size else None
-    vy = com_a_vel[:, 1]
-    ipk = int(np.argmax(vy))
-    after = np.flatnonzero((vy < 0.05 * vy[ipk]) & (np.arange(len(time)) > ipk))
-    end_of_rise = float(time[after[0]]) if after.size else None
-    trunk = np.degrees(angles_a.sum(axis=1)) - 90.0
-    return {
-        "onset": float(time[onset_i]),
-        "seat_off": seat_off,
-        "end_of_rise": end_of_rise,
-        "peak_forward_com_velocity": {"value_m_s": float(-com_a_vel[:, 0].min()),
-                                      "time": float(time[int(np.argmin(com_a_vel[:, 0]))])},
-        "peak_vertical_com_velocity": {"value_m_s": float(vy[ipk]), "time": float(time[ipk])},
-        "peak_trunk_flexion": {"value_deg": float(trunk.max()), "time": float(time[int(np.argmax(trunk))])},
-    }
-
-
-def peak_torques(time, tau, subject_mass) -> dict:
-    out = {}
-    for i, j in enumerate(JOINTS):
-        hi, lo = _peak(time, tau[:, i], np.argmax), _peak(time, tau[:, i], np.argmin)
-        out[j] = {"max_N_m": hi["value"], "max_time": hi["time"],
-                  "max_N_m_per_kg": hi["value"] / subject_mass,
-                  "min_N_m": lo["value"], "min_time": lo["time"],
-                  "min_N_m_per_kg": lo["value"] / subject_mass}
-    return out
+    summary["outcome"] = outcome(summary, an, config, float(system.trajectory.t_end))
+    summary["parameters"] = config.to_dict()
+    if config.trajectory_csv is not None:
+        summary["parameters"]["trajectory_csv_sha256"] = system.trajectory.sha256
+    return summary

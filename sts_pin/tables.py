@@ -48,7 +48,7 @@ class Tables:
 
 
 def write_csv(path: Path, columns: list[str], table: dict[str, np.ndarray]) -> None:
-    data = np.column_stack([np.asarray(table[c], dtype=float) for c in columns])
+    data = np.column_stack([np.asarray(table[c], dtype=float) for c in columns]) + 0.0  # no "-0"
     np.savetxt(path, data, delimiter=",", header=",".join(columns), comments="", fmt="%.10g")
 
 

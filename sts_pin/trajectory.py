@@ -4,16 +4,18 @@ Soni & Vaz's piecewise polynomials are not published in the thesis, so the defau
 piecewise quintic (DESIGN.md §3): each axis moves rest-to-rest, with the minimum-jerk quintic
 s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ (C², zero velocity and acceleration at both knots), between knots that
 are all parameters (:class:`~sts_pin.params.TrajectoryParameters`). A user CSV of ``time,x,y``
-is interpolated by a C² quintic spline instead, whose derivative gives the COMB velocity that
-eq 45 needs; outside the file's time range COMB holds its first/last value.
+is interpolated by PCHIP instead (C¹, monotone between samples, so it never overshoots the data
+the way a C² spline does; its derivative gives the COMB velocity that eq 45 needs). The file must
+cover the whole run and be at rest at both ends (no velocity step in the PD).
 """
 from __future__ import annotations
 
 import csv
+import hashlib
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import make_interp_spline
+from scipy.interpolate import PchipInterpolator
 
 from .params import ParameterError, TrajectoryParameters
 
@@ -35,6 +37,8 @@ class QuinticTrajectory:
             self._axes.append((t0, t1 - t0, p.start[axis], p.end[axis] - p.start[axis]))
         self.t_start = p.start_time
         self.t_end = p.start_time + p.duration
+        self.movement_end = self.t_end
+        """When COMB stops moving, s."""
 
     def __call__(self, t: float) -> tuple[float, float, float, float]:
         """(x, y, ẋ, ẏ) at time t (s; m, m/s). Scalar fast path for the right-hand side."""
@@ -57,48 +61,80 @@ class QuinticTrajectory:
 
 
 class CsvTrajectory:
-    """COMB read from a ``time,x,y`` CSV (s, m), interpolated by a C² quintic spline."""
+    """COMB read from a ``time,x,y`` CSV (s, m), interpolated by PCHIP (C¹, no overshoot).
 
-    def __init__(self, path: str | Path):
-        self.path = str(path)
+    The file must cover [0, ``t_end``] and be at rest at its first and last rows (speed at most
+    :data:`REST_SPEED`); a file whose SHA-256 differs from ``sha256`` (a replay) is refused.
+    """
+
+    REST_SPEED = 1e-3
+    """Largest COMB speed at the file's first and last rows, m/s."""
+
+    def __init__(self, path: str | Path, t_end: float | None = None, sha256: str | None = None):
+        self.path = str(Path(path).resolve())
+        where = f"trajectory CSV {path}"
         try:
-            with open(path, newline="") as f:
-                rows = [r for r in csv.reader(f) if r and not r[0].lstrip().startswith("#")]
+            raw = Path(path).read_bytes()
         except OSError as exc:
-            raise TrajectoryError(f"trajectory CSV {path}: cannot be read ({exc.strerror})") from None
+            raise TrajectoryError(f"{where}: cannot be read ({exc.strerror})") from None
+        self.sha256 = hashlib.sha256(raw).hexdigest()
+        if sha256 is not None and sha256 != self.sha256:
+            raise TrajectoryError(f"{where}: the file changed since the run was recorded "
+                                  f"(SHA-256 {self.sha256[:12]}… instead of {sha256[:12]}…)")
+        try:
+            text = raw.decode("utf-8-sig")
+        except UnicodeDecodeError:
+            raise TrajectoryError(f"{where}: not a text CSV file") from None
+        if "\0" in text:
+            raise TrajectoryError(f"{where}: not a text CSV file")
+        rows = [r for r in csv.reader(text.splitlines()) if r and not r[0].lstrip().startswith("#")]
         if rows and [c.strip().lower() for c in rows[0]] == ["time", "x", "y"]:
             rows = rows[1:]
         try:
             data = np.array([[float(c) for c in r] for r in rows], dtype=float)
         except ValueError:
-            raise TrajectoryError(
-                f"trajectory CSV {path}: every row must be three numbers time,x,y (s, m)") from None
+            raise TrajectoryError(f"{where}: every row must be three numbers time,x,y (s, m)") from None
         if data.ndim != 2 or data.shape[1] != 3:
-            raise TrajectoryError(f"trajectory CSV {path}: needs three columns time,x,y (s, m)")
-        if len(data) < 6:
-            raise TrajectoryError(f"trajectory CSV {path}: needs at least 6 rows, got {len(data)}")
+            raise TrajectoryError(f"{where}: needs three columns time,x,y (s, m)")
+        if len(data) < 3:
+            raise TrajectoryError(f"{where}: needs at least 3 rows, got {len(data)}")
         if not np.all(np.isfinite(data)):
-            raise TrajectoryError(f"trajectory CSV {path}: contains non-finite values")
+            raise TrajectoryError(f"{where}: contains non-finite values")
         t = data[:, 0]
         if np.any(np.diff(t) <= 0):
             bad = int(np.argmax(np.diff(t) <= 0)) + 2
-            raise TrajectoryError(
-                f"trajectory CSV {path}: time must increase strictly (row {bad} does not)")
-        self._spline = make_interp_spline(t, data[:, 1:], k=5)
-        self._dspline = self._spline.derivative()
+            raise TrajectoryError(f"{where}: time must increase strictly (row {bad} does not)")
+        big = float(np.abs(data[:, 1:]).max())
+        if big > 3.0:
+            raise TrajectoryError(f"{where}: COMB values reach {big:g}; the file must be in metres "
+                                  f"(a body's COM lies within 3 m of the ground point)")
+        if t_end is not None and (t[0] > 0.0 or t[-1] < t_end):
+            raise TrajectoryError(f"{where}: covers {t[0]:g} to {t[-1]:g} s but the run needs "
+                                  f"0 to {t_end:g} s (solver.t_end); extend the file or shorten the run")
+        self._interp = PchipInterpolator(t, data[:, 1:], axis=0, extrapolate=False)
+        self._deriv = self._interp.derivative()
         self.t_start, self.t_end = float(t[0]), float(t[-1])
+        for label, ti in (("first", t[0]), ("last", t[-1])):
+            speed = float(np.hypot(*self._deriv(ti)))
+            if speed > self.REST_SPEED:
+                raise TrajectoryError(
+                    f"{where}: COMB moves at {speed:.3g} m/s at its {label} row (t = {ti:g} s); "
+                    f"the file must start and end at rest (repeat the end point)")
+        moving = np.flatnonzero(np.any(np.diff(data[:, 1:], axis=0) != 0.0, axis=1))
+        self.movement_end = float(t[moving[-1] + 1]) if moving.size else self.t_start
 
     def __call__(self, t: float) -> tuple[float, float, float, float]:
         if t <= self.t_start or t >= self.t_end:
-            p = self._spline(min(max(t, self.t_start), self.t_end))
+            p = self._interp(min(max(t, self.t_start), self.t_end))
             return float(p[0]), float(p[1]), 0.0, 0.0
-        p = self._spline(t)
-        v = self._dspline(t)
+        p = self._interp(t)
+        v = self._deriv(t)
         return float(p[0]), float(p[1]), float(v[0]), float(v[1])
 
     def sample(self, t: np.ndarray) -> np.ndarray:
         return np.array([self(float(ti)) for ti in np.atleast_1d(t)])
 
 
-def make_trajectory(params: TrajectoryParameters, csv_path: str | None = None):
-    return CsvTrajectory(csv_path) if csv_path else QuinticTrajectory(params)
+def make_trajectory(params: TrajectoryParameters, csv_path: str | None = None,
+                    t_end: float | None = None, sha256: str | None = None):
+    return CsvTrajectory(csv_path, t_end, sha256) if csv_path else QuinticTrajectory(params)

@@ -48,14 +48,15 @@ def test_summary_json_is_valid(out_dir):
 
 
 @pytest.mark.parametrize("args, words", [
-    (["--set", "body.hat.mass=-2"], ["body.hat.mass", "> 0"]),
-    (["--set", "body.thigh.length=0"], ["body.thigh.length", "> 0"]),
-    (["--set", "model_v.limits.max_deformation_deg=(6,0,8)"], ["max_deformation_deg[knee]", "> 0"]),
-    (["--set", "model_a.pid.kd=(5e3,-1,3e3)"], ["model_a.pid.kd[knee]", ">= 0"]),
-    (["--set", "model_v.learned_damping=(70,3,-5)"], ["learned_damping[hip]", ">= 0"]),
-    (["--set", "model_a.limits.min_deg=(50,0,-10)"], ["model_a.limits[knee]", "must be <"]),
-    (["--set", "trajectory.end=(0.6,1.3)"], ["unreachable", "COMB"]),
-    (["--rtol", "-1"], ["solver.rtol", "> 0"]),
+    (["--set", "body.hat.mass=-2"], ["body.hat.mass", "(0, 500] kg"]),
+    (["--set", "body.thigh.length=0"], ["body.thigh.length", "(0, 3] m"]),
+    (["--set", "model_v.limits.max_deformation_deg=(6,0,8)"],
+     ["model_v.limits.max_deformation_deg[knee]", "(0, 45] deg"]),
+    (["--set", "model_a.pid.kd=(5e3,-1,3e3)"], ["model_a.pid.kd[knee]", "[0, 1e+06]"]),
+    (["--set", "model_v.learned_damping=(70,3,-5)"], ["model_v.learned_damping[hip]", "[0, 10000]"]),
+    (["--set", "model_a.limits.min_deg=(50,0,-10)"], ["model_a.limits.min_deg[knee]", "must be <"]),
+    (["--set", "trajectory.end=(0.6,1.3)"], ["trajectory.end = (0.6000, 1.3000) m", "out of reach"]),
+    (["--rtol", "-1"], ["solver.rtol", "[1e-12, 0.01]"]),
 ])
 def test_bad_input_is_one_clear_line(tmp_path, capsys, args, words):
     out = tmp_path / "never"
@@ -89,15 +90,15 @@ def test_bad_trajectory_csv(tmp_path, capsys, content, words):
     assert not out.exists()
 
 
-def test_failure_while_writing_leaves_nothing(tmp_path, monkeypatch):
+def test_failure_while_writing_leaves_nothing(tmp_path, monkeypatch, capsys):
     from sts_pin import opensim
 
     def fail(*a, **k):
         raise OSError("disk full")
     monkeypatch.setattr(opensim, "write_sto", fail)
     out = tmp_path / "results"
-    with pytest.raises(OSError):
-        cli.main(["simulate", "--out", str(out), "--t-end", "0.2"])
+    assert cli.main(["simulate", "--out", str(out), "--t-end", "0.6"]) == 2
+    assert "writing failed (disk full)" in capsys.readouterr().err
     assert not out.exists() and list(tmp_path.iterdir()) == []
 
 
@@ -129,5 +130,5 @@ def test_config_file_with_a_changed_parameter(tmp_path, capsys):
     assert "model_a.pid.kp[knee]" in capsys.readouterr().err
     path.write_text('{"model_a": {"nope": 1}}')
     assert cli.main(["simulate", "--out", str(tmp_path / "never"), "--config", str(path)]) == 2
-    assert "unknown parameter(s) nope" in capsys.readouterr().err
+    assert "model_a.nope: unknown parameter" in capsys.readouterr().err
     assert not (tmp_path / "never").exists()

@@ -18,7 +18,8 @@ def run(request, default_run, seatless_run):
 def test_com_a_tracks_comb_within_2_cm(run):
     err = np.hypot(*(run.com_a - run.comb).T)
     assert err.max() < 0.02
-    assert run.summary["max_com_tracking_error_m"] == pytest.approx(err.max())
+    # the summary's maximum comes from the dense solution: at least the grid's, and close to it
+    assert err.max() <= run.summary["max_com_tracking_error_m"] == pytest.approx(err.max(), rel=1e-3)
 
 
 def test_joint_tracking_within_the_thesis_errors(run):

@@ -55,7 +55,7 @@ def test_csv_reproduces_a_quintic(tmp_path):
 @pytest.mark.parametrize("content, message", [
     ("time,x,y\n0,1,2\n1,1,2\n1,1,2\n3,1,2\n4,1,2\n5,1,2\n", "increase strictly"),
     ("time,x,y\n0,1,2\n1,a,2\n2,1,2\n3,1,2\n4,1,2\n5,1,2\n", "three numbers"),
-    ("time,x,y\n0,1,2\n1,1,2\n", "at least 6 rows"),
+    ("time,x,y\n0,1,2\n1,1,2\n", "at least 3 rows"),
     ("time,x,y\n0,1\n1,1\n2,1\n3,1\n4,1\n5,1\n", "three columns"),
 ])
 def test_bad_csv(tmp_path, content, message):
@@ -68,3 +68,53 @@ def test_bad_csv(tmp_path, content, message):
 def test_missing_csv():
     with pytest.raises(TrajectoryError, match="cannot be read"):
         CsvTrajectory("/nonexistent/comb.csv")
+
+
+def _write(path, rows):
+    path.write_text("time,x,y\n" + "".join(f"{t},{x},{y}\n" for t, x, y in rows))
+    return path
+
+
+def test_csv_interpolant_stays_within_the_data(tmp_path):
+    """PCHIP: piecewise-linear data ending exactly at a point is never overshot (a C² spline is)."""
+    rows = [(0, 0.3516, 0.6466), (0.5, 0.3516, 0.6466), (1.5, 0.25, 0.75), (2.5, 0.0973, 0.9574),
+            (4, 0.0973, 0.9574)]
+    user = CsvTrajectory(_write(tmp_path / "c.csv", rows), t_end=4.0)
+    s = user.sample(np.linspace(0, 4, 4001))
+    assert s[:, 0].min() >= 0.0973 - 1e-12 and s[:, 0].max() <= 0.3516 + 1e-12
+    assert s[:, 1].min() >= 0.6466 - 1e-12 and s[:, 1].max() <= 0.9574 + 1e-12
+    assert user.movement_end == 2.5
+
+
+def test_csv_must_cover_the_run(tmp_path):
+    rows = [(0, 0.35, 0.65), (1, 0.2, 0.8), (1.99, 0.1, 0.95), (1.995, 0.1, 0.95)]
+    with pytest.raises(TrajectoryError, match=r"covers 0 to 1\.995 s but the run needs 0 to 4 s"):
+        CsvTrajectory(_write(tmp_path / "c.csv", rows), t_end=4.0)
+    late = [(0.1, 0.35, 0.65), (0.2, 0.35, 0.65), (4, 0.1, 0.95), (4.1, 0.1, 0.95)]
+    with pytest.raises(TrajectoryError, match=r"covers 0\.1 to 4\.1 s"):
+        CsvTrajectory(_write(tmp_path / "d.csv", late), t_end=4.0)
+
+
+def test_csv_must_be_at_rest_at_both_ends(tmp_path):
+    moving = [(0, 0.35, 0.65), (2, 0.2, 0.8), (4, 0.1, 0.95)]
+    with pytest.raises(TrajectoryError, match=r"moves at .* m/s at its first row .*at rest"):
+        CsvTrajectory(_write(tmp_path / "c.csv", moving), t_end=4.0)
+
+
+def test_csv_in_millimetres_is_refused(tmp_path):
+    rows = [(0, 351.6, 646.6), (1, 351.6, 646.6), (3, 97.3, 957.4), (4, 97.3, 957.4)]
+    with pytest.raises(TrajectoryError, match="must be in metres"):
+        CsvTrajectory(_write(tmp_path / "c.csv", rows), t_end=4.0)
+
+
+def test_csv_binary_and_changed_files(tmp_path):
+    path = tmp_path / "c.bin"
+    path.write_bytes(bytes(range(256)))
+    with pytest.raises(TrajectoryError, match="not a text CSV"):
+        CsvTrajectory(path)
+    rows = [(0, 0.35, 0.65), (1, 0.35, 0.65), (3, 0.1, 0.95), (4, 0.1, 0.95)]
+    good = CsvTrajectory(_write(tmp_path / "c.csv", rows), t_end=4.0)
+    assert CsvTrajectory(tmp_path / "c.csv", 4.0, good.sha256).sha256 == good.sha256
+    _write(tmp_path / "c.csv", rows[:-1] + [(4, 0.1, 0.96)])
+    with pytest.raises(TrajectoryError, match="the file changed since the run was recorded"):
+        CsvTrajectory(tmp_path / "c.csv", 4.0, good.sha256)

@@ -1,0 +1,53 @@
+"""Derived outputs of the system's states: COMs, torques, seat and ground forces, centre of pressure.
+
+One :class:`Observer` per run evaluates them at any list of (t, state) pairs, so the output grid
+(:func:`sts_pin.results.label`) and the peak and event search on the solver's own steps and dense
+output (:mod:`sts_pin.summary`) read the same numbers.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+UNLOADED_FORCE = 1.0
+"""Below this vertical ground load (N) the centre of pressure is undefined ("foot unloaded")."""
+
+
+class Observer:
+    """Outputs of ``system`` as named arrays over time (angles in rad, SI units)."""
+
+    def __init__(self, system):
+        self.system = system
+
+    def series(self, t: np.ndarray, X: np.ndarray) -> dict[str, np.ndarray]:
+        """Outputs at times ``t`` (n,) of states ``X`` (n_states × n)."""
+        system = self.system
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        parts = system.unpack(X)
+        qv, vv, qa, va, z = (parts[k].T for k in ("q_v", "v_v", "q_a", "v_a", "integral"))
+        mv, ma, pid = system.model_v, system.model_a, system.pid
+        n = t.size
+        tau_pid, tau_net = np.empty((n, 3)), np.empty((n, 3))
+        comb, com_v, com_a, com_a_vel, grf = (np.empty((n, 2)) for _ in range(5))
+        seat_force, moment = np.empty(n), np.empty(n)
+        for k in range(n):
+            comb[k] = system.trajectory(float(t[k]))[:2]
+            com_v[k] = mv.body.com(qv[k])
+            c_a, J_a = ma.body.com_jacobian(qa[k])
+            com_a[k], com_a_vel[k] = c_a, J_a @ va[k]
+            tau_pid[k] = pid.output(z[k], qv[k], vv[k], qa[k], va[k])
+            tau_net[k] = ma.net_torque(qa[k], va[k], tau_pid[k])
+            seat_force[k] = ma.seat_force(qa[k], va[k])[0]
+            acc = ma.acceleration(qa[k], va[k], tau_pid[k])
+            grf[k], moment[k] = ma.body.ground_reaction(qa[k], va[k], acc, seat_force[k])
+        loaded = grf[:, 1] >= UNLOADED_FORCE
+        cop_x = np.where(loaded, moment / np.where(loaded, grf[:, 1], 1.0), np.nan)
+        return {"time": t, "angles_v": qv, "angles_a": qa, "rates_v": vv, "rates_a": va,
+                "integral": z, "tau_pid": tau_pid, "tau_net": tau_net,
+                "power_pid": tau_pid * va + 0.0, "power_net": tau_net * va + 0.0,
+                "comb": comb, "com_v": com_v, "com_a": com_a, "com_a_vel": com_a_vel,
+                "seat_force": seat_force, "grf": grf, "cop_x": cop_x, "loaded": loaded,
+                "cushion_v": mv.cushion.fraction(qv), "cushion_a": ma.cushion.fraction(qa)}
+
+    def at(self, t: float, x: np.ndarray) -> dict[str, np.ndarray]:
+        """Outputs at one time (arrays keep a leading length-1 axis)."""
+        return self.series(np.array([t]), np.asarray(x, dtype=float)[:, None])
