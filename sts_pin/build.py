@@ -49,10 +49,10 @@ def build(config: SimulationConfig) -> tuple[System, InitialState]:
     weight = body_v.total_mass * config.body.gravity
     sag = model_v.pd.static_sag(weight)
     target = comb0 - np.array([0.0, sag])
-    seated, family = _seated_posture(body_v, target, lo_v, hi_v, config, comb0, sag)
-
     dmax = model_v.cushion.max_deformation
-    _check_trajectory(body_v, trajectory, config, lo_v - dmax, hi_v + dmax, seated.q)
+    with np.errstate(all="ignore"):  # absurd bodies make the IK overflow: they fail as errors
+        seated, family = _seated_posture(body_v, target, lo_v, hi_v, config, comb0, sag)
+        _check_trajectory(body_v, trajectory, config, lo_v - dmax, hi_v + dmax, seated.q)
 
     q0 = seated.q
     model_a = ModelA(body_a, config.model_a, seat=None)

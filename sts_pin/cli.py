@@ -106,15 +106,19 @@ def _fmt(value, unit: str = "", digits: int = 3) -> str:
 def _simulate(args) -> int:
     from .results import check_output_dir
     from .simulate import simulate
+    from .solve import StiffnessWarning
 
     config = config_from_args(args)
     check_output_dir(args.out, args.force)
     start = time.perf_counter()
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        result = simulate(config)
-    for w in caught:
-        print(f"sts-pin: warning: {w.message}", file=sys.stderr)
+        try:
+            result = simulate(config)
+        finally:
+            for w in caught:
+                if issubclass(w.category, StiffnessWarning):
+                    print(f"sts-pin: warning: {w.message}", file=sys.stderr)
     out = result.write(args.out, force=args.force)
     s = result.summary
     peaks = s["peak_net_torque"]
@@ -187,7 +191,10 @@ def main(argv=None) -> int:
 
     try:
         parser = build_parser()
-        args = parser.parse_args(argv)
+        try:
+            args = parser.parse_args(argv)
+        except SystemExit as exc:  # --help, --version, usage errors: their status, no traceback
+            return exc.code if isinstance(exc.code, int) else 2
         return args.func(args)
     except (ParameterError, SimulationError) as exc:
         print(f"sts-pin: error: {exc}", file=sys.stderr)

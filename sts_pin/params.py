@@ -337,9 +337,9 @@ class SolverParameters:
     """Absolute tolerance (rad, rad/s, rad s), in [1e-12, 1e-2]."""
     analytic_jacobian: bool = True
     """Give the implicit methods the analytic Jacobian (else scipy differences the rhs)."""
-    max_rhs_calls: int = 500_000
+    max_rhs_calls: int = 200_000
     """Budget: the solve stops with an error after this many right-hand-side calls."""
-    max_wall_seconds: float = 300.0
+    max_wall_seconds: float = 120.0
     """Budget: the solve stops with an error after this much wall-clock time, s."""
 
     def __post_init__(self) -> None:

@@ -15,6 +15,9 @@ THESIS_TRACKING_DEG = {"ankle": 1.0, "knee": 3.0, "hip": 4.0}
 """Approximate tracking errors θ_V − θ_A the thesis reports (§6.2), deg."""
 MOVING_SPEED = 0.02
 """Below this peak COM speed (m/s) the body is taken not to have moved at all."""
+MAX_ANALYSIS_POINTS = 4000
+"""Peaks and crossings are searched at the solver's steps, or at this many evenly spaced times
+of its dense output when it took more steps (explicit methods)."""
 _TIME_TOL = 1e-6  # s, crossing times
 _PEAK_TOL = 1e-5  # s, peak times
 
@@ -29,8 +32,12 @@ class Analysis:
     def __init__(self, observer, sol):
         self.observer = observer
         self.dense = sol.dense
-        self.t = np.asarray(sol.t_steps)
-        self.out = observer.series(self.t, sol.y_steps)
+        if len(sol.t_steps) <= MAX_ANALYSIS_POINTS:
+            self.t, y = np.asarray(sol.t_steps), sol.y_steps
+        else:
+            self.t = np.linspace(sol.t_steps[0], sol.t_steps[-1], MAX_ANALYSIS_POINTS)
+            y = sol.dense(self.t)
+        self.out = observer.series(self.t, y)
 
     def _value(self, fn, t: float) -> float:
         return float(fn(self.observer.at(t, self.dense(t)))[0])
@@ -237,6 +244,7 @@ def build_summary(r, init, stats, config: SimulationConfig, observer, sol) -> di
     }
     summary["outcome"] = outcome(summary, an, config, float(system.trajectory.t_end))
     summary["parameters"] = config.to_dict()
-    if config.trajectory_csv is not None:
+    if config.trajectory_csv is not None:  # replayable from any folder, and only with this file
+        summary["parameters"]["trajectory_csv"] = system.trajectory.path
         summary["parameters"]["trajectory_csv_sha256"] = system.trajectory.sha256
     return summary
