@@ -52,35 +52,27 @@ def _summary_get(summary: dict, *keys: str, default: Any = None) -> Any:
     return node
 
 
-def body_parameters(tables: Tables | None = None):
-    """The run's :class:`~sts_pin.params.BodyParameters`, read from
-    ``summary["parameters"]["body"]`` when present and valid, else thesis Table 1."""
-    from ..params import BodyParameters, Link
-    spec = _summary_get(tables.summary, "parameters", "body") if tables is not None else None
+def run_config(tables: Tables | None = None):
+    """The run's :class:`~sts_pin.params.SimulationConfig`, from ``summary["parameters"]`` (the
+    one parameter tree), or the defaults when the summary has none or it does not parse."""
+    from ..params import ParameterError, SimulationConfig
+    spec = _summary_get(tables.summary, "parameters") if tables is not None else None
     if isinstance(spec, dict):
         try:
-            links = tuple(Link(name=l["name"], mass=float(l["mass"]), length=float(l["length"]),
-                               com_x=float(l["com_x"]), inertia=tuple(float(v) for v in l["inertia"]))
-                          for l in spec["links"])
-            extra = {k: float(spec[k]) for k in ("subject_mass", "gravity") if k in spec}
-            return BodyParameters(links=links, **extra)
-        except (KeyError, TypeError, ValueError):
+            return SimulationConfig.from_dict(spec)
+        except ParameterError:
             pass
-    return BodyParameters()
+    return SimulationConfig()
+
+
+def body_parameters(tables: Tables | None = None):
+    """The run's :class:`~sts_pin.params.BodyParameters` (thesis Table 1 by default)."""
+    return run_config(tables).body
 
 
 def model_v_limits(tables: Tables | None = None):
-    """Model-V's joint limits, from ``summary["parameters"]["model_v"]["limits"]`` when
-    present, else thesis Table 5."""
-    from ..params import TABLE5_MODEL_V, JointLimits
-    spec = _summary_get(tables.summary, "parameters", "model_v", "limits") if tables is not None else None
-    if isinstance(spec, dict):
-        try:
-            return JointLimits(tuple(spec["min_deg"]), tuple(spec["max_deg"]),
-                               tuple(spec["max_deformation_deg"]), spec.get("name", "model_v.limits"))
-        except (KeyError, TypeError, ValueError):
-            pass
-    return TABLE5_MODEL_V
+    """Model-V's joint limits of the run (thesis Table 5 by default)."""
+    return run_config(tables).model_v.limits
 
 
 def link_lengths(body=None) -> dict[str, float]:
