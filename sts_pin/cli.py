@@ -13,7 +13,7 @@ import warnings
 from importlib import metadata
 
 from .params import METHODS, ParameterError, SimulationConfig
-from .paramtree import set_path
+from .paramtree import from_toml, set_path
 
 #: Options that are shorthands for a parameter path (conflicting with ``--set`` of that path).
 SHORTHANDS = {"method": "solver.method", "rtol": "solver.rtol", "atol": "solver.atol",
@@ -46,8 +46,15 @@ def _read_text(path: str, option: str) -> str:
 
 
 def load_config(path: str) -> SimulationConfig:
-    """A config from a JSON file of parameters, or from a run's ``summary.json``."""
+    """A config from a TOML scenario (``.toml``, e.g. a run's ``scenario.toml``), a JSON file of
+    parameters, or a run's ``summary.json``."""
     text = _read_text(path, "--config")
+    if path.lower().endswith(".toml"):
+        try:
+            return from_toml(text, f"--config {path}")
+        except ParameterError as exc:
+            msg = str(exc)
+            raise ParameterError(msg if msg.startswith("--config") else f"--config {path}: {msg}") from None
     try:
         data = json.loads(text)
     except json.JSONDecodeError as exc:
@@ -176,8 +183,9 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--ankle-deg", type=float, default=None,
                      help="seated ankle angle that picks the initial posture (default 90; with the "
                           "thesis's body and COMB the seated postures run from 83.94 to 90)")
-    sim.add_argument("--config", metavar="JSON",
-                     help="start from these parameters (a JSON file, or a run's summary.json to repeat it)")
+    sim.add_argument("--config", metavar="FILE",
+                     help="start from these parameters: a TOML scenario (a run's scenario.toml "
+                          "repeats it), a JSON file, or a run's summary.json")
     sim.add_argument("--set", action="append", metavar="PATH=VALUE",
                      help="override any parameter, e.g. model_a.pid.kp='(5e4,4e4,3e4)' or body.hat.mass=50")
     sim.set_defaults(func=_simulate)

@@ -280,3 +280,34 @@ def leaf_paths(config: SimulationConfig | None = None) -> dict[str, Any]:
 
     walk(SimulationConfig, "")
     return out
+
+
+def _drop_none(obj):
+    """TOML has no null: unset optional values and groups replaced by a CSV are left out."""
+    if isinstance(obj, dict):
+        return {k: _drop_none(v) for k, v in obj.items() if v is not None}
+    if isinstance(obj, (list, tuple)):
+        return [_drop_none(v) for v in obj]
+    return obj
+
+
+def to_toml(config: SimulationConfig, header: str = "") -> str:
+    """Every parameter of ``config`` as a TOML scenario that :func:`from_toml` reads back exactly."""
+    import tomli_w
+
+    text = tomli_w.dumps(_drop_none(config.to_dict()))
+    lines = [f"# {line}" if line else "#" for line in header.splitlines()]
+    return ("\n".join(lines) + "\n\n" if lines else "") + text
+
+
+def from_toml(text: str, where: str = "scenario") -> SimulationConfig:
+    """A config from TOML scenario text; errors name the key (``model_a.seat.stiffness``)."""
+    try:
+        import tomllib
+    except ModuleNotFoundError:  # Python 3.10
+        import tomli as tomllib
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ParameterError(f"{where}: not valid TOML ({exc})") from None
+    return from_dict(SimulationConfig, data)

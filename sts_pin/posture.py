@@ -100,16 +100,28 @@ def check_reachable(body: Body, times: np.ndarray, targets: np.ndarray, lower: n
 
 def closest_posture(body: Body, target: np.ndarray, lower: np.ndarray, upper: np.ndarray,
                     guesses: tuple = ()) -> PostureSolution:
-    """The posture within [lower, upper] whose COM comes closest to ``target`` (any ankle)."""
-    # bent seeds: near the straight knee the COM's height is singular and the search stalls
+    """The posture within [lower, upper] whose COM comes closest to ``target`` (any ankle).
+
+    Projected Gauss-Newton steps from a few seeds (it crosses the straight-knee singularity
+    where a trust-region search stalls), then bounded least squares from the best point.
+    """
     seeds = list(guesses) + [np.radians([90.0, -90.0, 100.0]), np.radians([88.0, -15.0, 15.0]),
                              0.5 * (lower + upper)]
     best = None
     for seed in seeds:
-        x0 = np.clip(np.asarray(seed, dtype=float), lower + 1e-9, upper - 1e-9)
-        sol = least_squares(lambda q: body.com(q) - target, x0, jac=lambda q: body.com_jacobian(q)[1],
-                            bounds=(lower, upper), xtol=1e-14, ftol=1e-14, gtol=1e-14)
-        trial = PostureSolution(sol.x, float(np.linalg.norm(body.com(sol.x) - target)))
+        q = np.clip(np.asarray(seed, dtype=float), lower, upper)
+        for _ in range(50):
+            com, J = body.com_jacobian(q)
+            r = target - com
+            if r @ r < 1e-20:
+                break
+            q = np.clip(q + J.T @ np.linalg.lstsq(J @ J.T, r, rcond=None)[0], lower, upper)
+        if np.linalg.norm(target - body.com(q)) > 1e-9:
+            sol = least_squares(lambda qq: body.com(qq) - target, np.clip(q, lower + 1e-9, upper - 1e-9),
+                                jac=lambda qq: body.com_jacobian(qq)[1], bounds=(lower, upper),
+                                xtol=1e-14, ftol=1e-14, gtol=1e-14)
+            q = sol.x
+        trial = PostureSolution(q, float(np.linalg.norm(body.com(q) - target)))
         if best is None or trial.residual < best.residual:
             best = trial
         if best.residual < 1e-9:

@@ -103,6 +103,8 @@ class Result:
             opensim.write_mot(tmp / "motion.mot", tables)
             opensim.write_sto(tmp / "moments.sto", tables)
             (tmp / "summary.json").write_text(json.dumps(summary_json(self.summary), indent=2) + "\n")
+            if "parameters" in self.summary:
+                (tmp / "scenario.toml").write_text(scenario_toml(self.summary))
             replace_dir(tmp, directory)
         except OSError as exc:
             raise OutputError(f"--out {directory}: writing failed ({exc.strerror or exc})") from None
@@ -158,6 +160,17 @@ def replace_dir(tmp: Path, directory: Path) -> None:
     os.replace(tmp, directory)
     if old is not None:
         shutil.rmtree(old, ignore_errors=True)
+
+
+def scenario_toml(summary: dict) -> str:
+    """The run's fully resolved parameters as a TOML scenario: ``sts-pin simulate --config
+    scenario.toml`` repeats the run bit for bit."""
+    from .paramtree import to_toml
+    from .params import SimulationConfig
+
+    config = SimulationConfig.from_dict(summary["parameters"])
+    return to_toml(config, "sts_pin scenario: every parameter of a run, resolved.\n"
+                           "Repeat it: sts-pin simulate --config scenario.toml --out DIR")
 
 
 def summary_json(summary: dict) -> dict:
