@@ -13,8 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .observe import UNLOADED_FORCE  # below −UNLOADED_FORCE the ground pulls the foot down
 from .params import FootParameters
-from .summary import UNLOADED_FORCE, intervals  # below −UNLOADED_FORCE the ground pulls
 
 
 def foot_bounds(foot: FootParameters, ankle_x: float) -> tuple[float, float]:
@@ -30,26 +30,37 @@ def cop_excess(cop_x: np.ndarray, loaded: np.ndarray, toe: float, heel: float,
     return np.maximum.reduce([cop - (heel - margin), (toe + margin) - cop, np.zeros_like(cop)])
 
 
-def centre_of_pressure(time: np.ndarray, cop_x: np.ndarray, grf_y: np.ndarray,
-                       foot: FootParameters, ankle_x: float) -> dict:
+def centre_of_pressure(an, foot: FootParameters, ankle_x: float) -> dict:
     """The ``centre_of_pressure`` block of ``summary.json``: intervals outside the foot (with
-    and without the margin), unloaded and pulling intervals, the worst excess and the verdict."""
+    and without the margin), unloaded and pulling intervals, the worst excess and the verdict.
+
+    ``an`` is a :class:`sts_pin.summary.Analysis` (channels on the solver's steps, crossings and
+    peaks refined on its dense output).
+    """
     toe, heel = foot_bounds(foot, ankle_x)
-    loaded = grf_y >= UNLOADED_FORCE
-    pulling = grf_y < -UNLOADED_FORCE
-    excess = cop_excess(cop_x, loaded, toe, heel, foot.cop_margin)
+    m = foot.cop_margin
+
+    def pulling(o):
+        return o["grf"][:, 1] < -UNLOADED_FORCE
+
+    def excess(o):
+        return cop_excess(o["cop_x"], o["loaded"], toe, heel, m)
+
+    loaded = an.out["loaded"]
+    worst = an.peak(excess)[0] if np.any(excess(an.out) > 0.0) else 0.0
+    pulls = bool(np.any(pulling(an.out)))
     return {
-        "foot_toe_x_m": toe, "foot_heel_x_m": heel, "margin_m": foot.cop_margin,
-        "behind_heel_intervals": intervals(time, loaded & (cop_x > heel)),
-        "ahead_of_toe_intervals": intervals(time, loaded & (cop_x < toe)),
-        "outside_margin_intervals": intervals(time, excess > 0.0),
-        "unloaded_intervals": intervals(time, ~loaded & ~pulling),
-        "ground_pulling_intervals": intervals(time, pulling),
-        "min_vertical_ground_force_N": float(grf_y.min()),
-        "max_cop_x_m": float(np.nanmax(cop_x[loaded])) if loaded.any() else None,
-        "min_cop_x_m": float(np.nanmin(cop_x[loaded])) if loaded.any() else None,
-        "max_excess_m": float(excess.max()),
-        "feasible": bool(excess.max() == 0.0 and not pulling.any()),
+        "foot_toe_x_m": toe, "foot_heel_x_m": heel, "margin_m": m,
+        "behind_heel_intervals": an.intervals(lambda o: o["loaded"] & (o["cop_x"] > heel)),
+        "ahead_of_toe_intervals": an.intervals(lambda o: o["loaded"] & (o["cop_x"] < toe)),
+        "outside_margin_intervals": an.intervals(lambda o: excess(o) > 0.0),
+        "unloaded_intervals": an.intervals(lambda o: ~o["loaded"] & ~pulling(o)),
+        "ground_pulling_intervals": an.intervals(pulling),
+        "min_vertical_ground_force_N": an.peak(lambda o: o["grf"][:, 1], False)[0],
+        "max_cop_x_m": an.peak(lambda o: o["cop_x"])[0] if loaded.any() else None,
+        "min_cop_x_m": an.peak(lambda o: o["cop_x"], False)[0] if loaded.any() else None,
+        "max_excess_m": float(worst),
+        "feasible": bool(worst == 0.0 and not pulls),
         "note": "the thesis's foot is welded to the ground; a real foot would tip whenever the "
                 "centre of pressure leaves [toe + margin, heel - margin] while loaded, and no "
                 "ground pulls a foot down (ground_pulling_intervals make the motion infeasible)"}

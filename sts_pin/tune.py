@@ -151,7 +151,7 @@ def encode(base: SimulationConfig, spec: list[Variable]) -> np.ndarray:
 def score(result, config: SimulationConfig) -> dict:
     """Effort, each penalty and the verdict of one run (see the module docstring)."""
     from .balance import cop_excess, foot_bounds
-    from .summary import UNLOADED_FORCE
+    from .observe import UNLOADED_FORCE
 
     t = result.time
     mass = config.body.subject_mass
@@ -284,16 +284,18 @@ def tune(base: SimulationConfig, budget: int = 240, workers: int = 1, seed: int 
 
 def write_outputs(out: Path, base: SimulationConfig, result: TuneResult, settings: dict) -> dict:
     """Best config, its run, the evaluation log, convergence and before/after figures."""
+    from .cli import load_config
     from .results import _jsonable
     from .simulate import SimulationError, simulate
 
     out.mkdir(parents=True, exist_ok=True)
+    (out / "best_config.json").write_text(json.dumps(_jsonable(result.best.to_dict()), indent=2) + "\n")
+    result.best = load_config(str(out / "best_config.json"))  # the run is that of the file, digit for digit
     try:
         tuned, failed = simulate(result.best), None
         tuned.write(out / "run")
     except (ParameterError, SimulationError) as exc:  # every run of a tiny budget may fail
         tuned, failed = None, str(exc)
-    (out / "best_config.json").write_text(json.dumps(_jsonable(result.best.to_dict()), indent=2) + "\n")
     with open(out / "evaluations.csv", "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["evaluation", "objective", "effort", "max_cop_excess_m", "feasible", "failed"]

@@ -64,12 +64,12 @@ def test_lift_release_and_sag_at_hand_points():
 
 
 def test_parameters_validate_with_their_dotted_names():
-    with pytest.raises(ParameterError, match=r"model_v\.seat_plan\.seat_off_fraction.*\(0, 1\)"):
+    with pytest.raises(ParameterError, match=r"seat_off_fraction must be in \(0, 0\.95\]"):
         SeatPlanParameters(seat_off_fraction=1.2)
-    with pytest.raises(ParameterError, match=r"model_v\.seat_plan\.unloading_duration"):
+    with pytest.raises(ParameterError, match=r"unloading_duration must be in \(0, 5\] s"):
         SeatPlanParameters(unloading_duration=0.0)
-    with pytest.raises(ParameterError, match=r"model_v\.seat_plan\.sag_compensation"):
-        SeatPlanParameters(sag_compensation=2.0)
+    with pytest.raises(ParameterError, match=r"^model_v\.seat_plan\.sag_compensation must be in \[0, 1\.5\]"):
+        apply_override(sts_pin.SimulationConfig(), "model_v.seat_plan.sag_compensation=2")
     config = apply_override(sts_pin.SimulationConfig(), "model_v.seat_plan.unloading_duration=2.0")
     with pytest.raises(ParameterError, match=r"unloading_duration must be <= the planned seat-off"):
         sts_pin.build(config)

@@ -18,7 +18,8 @@ def run(request, default_run, seatless_run):
 def test_com_a_tracks_comb_within_2_cm(run):
     err = np.hypot(*(run.com_a - run.comb).T)
     assert err.max() < 0.02
-    assert run.summary["max_com_tracking_error_m"] == pytest.approx(err.max())
+    # the summary's maximum comes from the dense solution: at least the grid's, and close to it
+    assert err.max() <= run.summary["max_com_tracking_error_m"] == pytest.approx(err.max(), rel=1e-3)
 
 
 def test_joint_tracking_within_the_thesis_errors(run):
@@ -112,7 +113,7 @@ def test_summary_reports_what_the_issue_asks(default_run):
     assert s["parameters"]["model_v"]["com_stiffness"] == 1e6
     assert s["initial"]["ik_residual_m"] < 1e-9
     lo = s["initial"]["posture_family_deg"]["lowest_ankle"]
-    assert lo["ankle"] == pytest.approx(83.9, abs=0.2) and lo["hip"] == pytest.approx(117.0, abs=1e-3)
+    assert lo["ankle"] == pytest.approx(84.07, abs=0.02) and lo["hip"] == pytest.approx(117.0, abs=1e-3)
 
 
 def test_power_is_torque_times_rate(default_run):

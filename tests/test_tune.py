@@ -43,7 +43,8 @@ def test_score_of_the_default_run(default_run):
     effort = np.trapezoid(((default_run.tau_net / 72.6) ** 2).sum(axis=1), t) / (t[-1] - t[0])
     assert s["effort"] == pytest.approx(effort)
     excess = s["max_cop_excess_m"]
-    assert excess == pytest.approx(default_run.summary["centre_of_pressure"]["max_excess_m"])
+    # on the output grid; the summary's is refined on the solver's dense output
+    assert excess == pytest.approx(default_run.summary["centre_of_pressure"]["max_excess_m"], abs=2e-3)
     assert s["penalties"]["cop"] > 10.0 * excess / 0.01  # worst excess plus its integral
     assert s["penalties"]["cushion"] == 0.0 and s["penalties"]["com_tracking"] == 0.0
     assert s["feasible"] is False and s["objective"] == pytest.approx(s["effort"] + s["penalty"])
