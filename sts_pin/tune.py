@@ -24,6 +24,9 @@ run, (N m/kg)², m the subject's mass. Penalties, each 0 when its constraint hol
 - a failed run (cushion at its maximum, solver failure, bad parameters) scores 1000 plus up to
   1000 more the earlier it fails.
 
+``--objective worst-cop`` minimises 10 per cm of the worst CoP excess plus the other penalties
+instead (no effort, no CoP integral): the smallest excess the motion can reach at any cost.
+
 A motion is *feasible* when every penalty is 0. One evaluation is one whole run, built without
 the reachability check and posture-family report (:func:`sts_pin.build.build` ``checks=False``).
 """
@@ -148,8 +151,16 @@ def encode(base: SimulationConfig, spec: list[Variable]) -> np.ndarray:
     return np.array([var.unit(v[var.name]) for var in spec])
 
 
-def score(result, config: SimulationConfig) -> dict:
-    """Effort, each penalty and the verdict of one run (see the module docstring)."""
+OBJECTIVES = ("effort", "worst-cop")
+
+
+def score(result, config: SimulationConfig, objective: str = "effort") -> dict:
+    """Effort, each penalty and the verdict of one run (see the module docstring).
+
+    ``objective="worst-cop"`` minimises the worst CoP excess instead (10 per cm), with the
+    other penalties unchanged and no effort or CoP-integral term: the smallest excess the
+    motion can get to, whatever it costs.
+    """
     from .balance import cop_excess, foot_bounds
     from .observe import UNLOADED_FORCE
 
@@ -181,13 +192,16 @@ def score(result, config: SimulationConfig) -> dict:
         (10.0 * 20.0 if frac is None else 10.0 * max(0.0, 0.25 - frac, frac - 0.5) / 0.05),
     }
     penalty = float(sum(p.values()))
-    return {"objective": effort + penalty, "effort": effort, "penalty": penalty,
+    value = effort + penalty
+    if objective == "worst-cop":
+        value = penalty - p["cop"] + 10.0 * excess.max() / 0.01
+    return {"objective": value, "effort": effort, "penalty": penalty,
             "penalties": {k: float(v) for k, v in p.items()}, "max_cop_excess_m": float(excess.max()),
             "max_ground_pull_N": pull, "max_cushion_fraction": cushion, "max_com_error_m": com_err,
             "seat_off_fraction": frac, "feasible": penalty == 0.0, "failed": None}
 
 
-def evaluate(config: SimulationConfig) -> dict:
+def evaluate(config: SimulationConfig, objective: str = "effort") -> dict:
     """One whole run scored; failures score :data:`FAILED` plus how early they fail."""
     from .build import build
     from .results import label
@@ -196,7 +210,7 @@ def evaluate(config: SimulationConfig) -> dict:
     try:
         system, init = build(config, checks=False)
         sol, stats = solve(system, init.x, config)
-        return score(label(system, init, sol, stats, config), config)
+        return score(label(system, init, sol, stats, config), config, objective)
     except (ParameterError, SimulationError) as exc:
         t_fail = getattr(exc, "time", 0.0)
         objective = FAILED + FAILED * (1.0 - t_fail / config.solver.t_end)
@@ -207,13 +221,13 @@ def evaluate(config: SimulationConfig) -> dict:
 
 
 def _evaluate_point(job):
-    u, base, spec = job
+    u, base, spec, objective = job
     try:
         config = decode(u, base, spec)
     except ParameterError as exc:
         return {"objective": 2 * FAILED, "feasible": False, "failed": str(exc), "max_cop_excess_m": None,
                 "effort": None}
-    return evaluate(config)
+    return evaluate(config, objective)
 
 
 @dataclass
@@ -229,7 +243,7 @@ class TuneResult:
 
 def tune(base: SimulationConfig, budget: int = 240, workers: int = 1, seed: int = 1,
          free_duration: bool = False, free_start: bool = False, sigma: float = 0.25,
-         popsize: int | None = None, progress: bool = True) -> TuneResult:
+         popsize: int | None = None, progress: bool = True, objective: str = "effort") -> TuneResult:
     """CMA-ES over :func:`variables` from ``base``; ``budget`` evaluations in whole generations."""
     import cma
     from tqdm import tqdm
@@ -238,6 +252,10 @@ def tune(base: SimulationConfig, budget: int = 240, workers: int = 1, seed: int 
         raise ParameterError(f"--budget must be >= 2 evaluations, got {budget}")
     if workers < 1:
         raise ParameterError(f"--workers must be >= 1, got {workers}")
+    if objective not in OBJECTIVES:
+        raise ParameterError(f"--objective must be one of {', '.join(OBJECTIVES)}, got {objective!r}")
+    if not (isinstance(sigma, (int, float)) and 0.0 < sigma <= 1.0):
+        raise ParameterError(f"--sigma must be in (0, 1], got {sigma!r}")
     if seed < 1:
         raise ParameterError(f"--seed must be >= 1 (cma treats 0 as 'random'), got {seed}")
     spec = variables(base, free_duration, free_start)
@@ -260,7 +278,7 @@ def tune(base: SimulationConfig, budget: int = 240, workers: int = 1, seed: int 
                   file=sys.stderr) as bar:
             for _ in range(generations):
                 points = es.ask()
-                jobs = [(np.asarray(u), base, spec) for u in points]
+                jobs = [(np.asarray(u), base, spec, objective) for u in points]
                 scores = []
                 it = pool.imap(_evaluate_point, jobs) if pool else map(_evaluate_point, jobs)
                 for s in it:
@@ -340,7 +358,12 @@ def _plot_convergence(path: Path, history: list[dict]) -> None:
     b.plot(n, cop * 100, ".", color="tab:red", ms=3, label="worst CoP excess of each run")
     best_i = np.array([int(np.argmin(obj[: k + 1])) for k in range(len(obj))])
     b.plot(n, cop[best_i] * 100, "k-", label="of the best run so far")
-    b.set_ylabel("worst CoP excess (cm)")
+    b.plot(n, np.fmin.accumulate(np.nan_to_num(cop, nan=np.inf)) * 100, "k:",
+           label="smallest so far (any run)")
+    finite = cop[np.isfinite(cop)] * 100
+    if finite.size:
+        b.set_ylim(0.0, 1.2 * min(finite.max(), 3.0 * max(np.median(finite), 1.0)))
+    b.set_ylabel("worst CoP excess (cm; failed runs omitted)")
     b.set_xlabel("evaluation")
     b.legend()
     fig.tight_layout()
@@ -392,10 +415,11 @@ def _run(args) -> int:
         base = apply_override(base, assignment)
     settings = {"budget": args.budget, "workers": args.workers, "seed": args.seed,
                 "free_duration": args.free_duration, "free_start": args.free_start,
-                "sigma": args.sigma, "config": args.config, "set": args.set or []}
+                "sigma": args.sigma, "objective": args.objective, "config": args.config,
+                "set": args.set or []}
     result = tune(base, budget=args.budget, workers=args.workers, seed=args.seed,
                   free_duration=args.free_duration, free_start=args.free_start, sigma=args.sigma,
-                  popsize=args.popsize, progress=not args.no_progress)
+                  popsize=args.popsize, progress=not args.no_progress, objective=args.objective)
     report = write_outputs(Path(args.out), base, result, settings)
     s = result.best_score
     print(f"wrote {args.out}/ ({result.evaluations} runs in {result.wall_seconds:.1f} s, "
@@ -416,6 +440,8 @@ def register(subparsers) -> None:
     p.add_argument("--seed", type=int, default=1, help="CMA-ES seed (>= 1; default 1)")
     p.add_argument("--sigma", type=float, default=0.25, help="initial step on the [0, 1] scale (default 0.25)")
     p.add_argument("--popsize", type=int, default=None, help="CMA-ES population (default 4 + 3 ln n)")
+    p.add_argument("--objective", choices=OBJECTIVES, default="effort",
+                   help="effort + penalties (default), or the worst CoP excess + the other penalties")
     p.add_argument("--free-duration", action="store_true", help="learn the duration in [1.5, 3.3] s")
     p.add_argument("--free-start", action="store_true",
                    help="learn the seated COMB x in [0.25, start] m (feet placed back)")

@@ -48,6 +48,9 @@ def test_score_of_the_default_run(default_run):
     assert s["penalties"]["cop"] > 10.0 * excess / 0.01  # worst excess plus its integral
     assert s["penalties"]["cushion"] == 0.0 and s["penalties"]["com_tracking"] == 0.0
     assert s["feasible"] is False and s["objective"] == pytest.approx(s["effort"] + s["penalty"])
+    w = score(default_run, config, "worst-cop")
+    others = s["penalty"] - s["penalties"]["cop"]
+    assert w["objective"] == pytest.approx(others + 10.0 * excess / 0.01)
 
 
 def test_a_failed_run_scores_worse_the_earlier_it_fails():
