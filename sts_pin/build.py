@@ -59,8 +59,9 @@ def _seat_plan(config: SimulationConfig, trajectory, seat_height: float, seat_fo
 def build(config: SimulationConfig, checks: bool = True) -> tuple[System, InitialState]:
     """The system and its static initial state for ``config``.
 
-    ``checks=False`` (the tuner) skips the COMB reachability check: an unreachable COMB stops the
-    solve at a cushion's maximum deformation anyway.
+    ``checks=False`` (the tuner) skips the COMB reachability check (an unreachable COMB stops the
+    solve at a cushion's maximum deformation anyway) and the posture-family search (the seated
+    posture comes from IK at ``initial.ankle_deg`` alone; the family's ends are not reported).
     """
     trajectory = make_trajectory(config.trajectory, config.trajectory_csv, config.solver.t_end,
                                  config.trajectory_csv_sha256)
@@ -75,9 +76,12 @@ def build(config: SimulationConfig, checks: bool = True) -> tuple[System, Initia
     target = comb0 - np.array([0.0, sag])
     dmax = model_v.cushion.max_deformation
     with np.errstate(all="ignore"):  # absurd bodies make the IK overflow: they fail as errors
-        seated, family = _seated_posture(body_v, target, lo_v, hi_v, config, comb0, sag)
         if checks:
+            seated, family = _seated_posture(body_v, target, lo_v, hi_v, config, comb0, sag)
             _check_trajectory(body_v, trajectory, config, lo_v - dmax, hi_v + dmax, seated.q)
+        else:
+            seated = _seated_posture_fast(body_v, target, lo_v, hi_v, config)
+            family = (seated.q, seated.q)
 
     q0 = seated.q
     model_a = ModelA(body_a, config.model_a, seat=None)
@@ -130,6 +134,19 @@ def _seated_posture(body, target, lo, hi, config: SimulationConfig, comb0, sag):
         raise ParameterError(f"initial.ankle_deg = {config.initial.ankle_deg:g}: no seated posture "
                              f"found (closest {seated.residual * 1e3:.1f} mm)")
     return seated, family
+
+
+def _seated_posture_fast(body, target, lo, hi, config: SimulationConfig):
+    """The tuner's seated posture: the ``initial.ankle_deg`` member by IK alone, no family search."""
+    ankle = np.radians(config.initial.ankle_deg)
+    if not (lo[0] <= ankle <= hi[0]):
+        raise ParameterError(f"initial.ankle_deg must be in [{np.degrees(lo[0]):g}, {np.degrees(hi[0]):g}] "
+                             f"deg (the model-V ankle limits), got {config.initial.ankle_deg:g}")
+    seated = com_ik_fixed_ankle(body, target, ankle, lo, hi)
+    if seated.residual > 1e-6:
+        raise ParameterError(f"initial.ankle_deg = {config.initial.ankle_deg:g}: no seated posture within "
+                             f"the model-V limits puts the COM at COMB(t0) (closest {seated.residual * 1e3:.1f} mm)")
+    return seated
 
 
 def _check_trajectory(body, trajectory, config: SimulationConfig, lower, upper, q_start) -> None:

@@ -177,7 +177,7 @@ def score(result, config: SimulationConfig, objective: str = "effort") -> dict:
     track = np.degrees(np.abs(result.angles_v - result.angles_a)).max(axis=0)
     final = np.degrees(result.angles_a[-1])
     end_speed = float(np.hypot(*result.com_a_vel[-1]))
-    seat_off = result.summary["events"]["seat_off"]
+    seat_off = grid_seat_off(t, result.seat_force, result.com_a_vel)
     tr = config.trajectory
     frac = None if seat_off is None else (seat_off - tr.start_time) / tr.duration
     p = {
@@ -201,16 +201,35 @@ def score(result, config: SimulationConfig, objective: str = "effort") -> dict:
             "seat_off_fraction": frac, "feasible": penalty == 0.0, "failed": None}
 
 
+def grid_seat_off(time, seat_force, com_a_vel) -> float | None:
+    """First output sample after movement onset (COM-A speed above 5 % of its peak) with no seat
+    force; None if the body never leaves the seat (or had none). The summary refines the same
+    event on the solver's dense output."""
+    if seat_force[0] <= 0.0:
+        return None
+    speed = np.hypot(com_a_vel[:, 0], com_a_vel[:, 1])
+    onset = int(np.argmax(speed > 0.05 * speed.max())) if speed.max() > 0 else 0
+    off = np.flatnonzero((seat_force <= 0.0) & (np.arange(time.size) >= onset))
+    return float(time[off[0]]) if off.size else None
+
+
 def evaluate(config: SimulationConfig, objective: str = "effort") -> dict:
-    """One whole run scored; failures score :data:`FAILED` plus how early they fail."""
+    """One whole run scored; failures score :data:`FAILED` plus how early they fail.
+
+    The run's outputs come on the output grid only (:class:`~sts_pin.observe.Observer`), without
+    the summary's dense-output peak and event search, which the score does not need.
+    """
+    from types import SimpleNamespace
+
     from .build import build
-    from .results import label
+    from .observe import Observer
     from .solve import SimulationError, solve
 
     try:
         system, init = build(config, checks=False)
-        sol, stats = solve(system, init.x, config)
-        return score(label(system, init, sol, stats, config), config, objective)
+        sol, _ = solve(system, init.x, config)
+        out = Observer(system).series(sol.t, sol.y)
+        return score(SimpleNamespace(**out), config, objective)
     except (ParameterError, SimulationError) as exc:
         t_fail = getattr(exc, "time", 0.0)
         objective = FAILED + FAILED * (1.0 - t_fail / config.solver.t_end)
@@ -371,14 +390,15 @@ def _plot_convergence(path: Path, history: list[dict]) -> None:
     plt.close(fig)
 
 
-def _plot_before_after(path: Path, before, tuned, base, best, note) -> None:
+def _plot_before_after(path: Path, before, tuned, base, best, note,
+                       before_label: str = "before (start config)", after_label: str = "tuned") -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from .balance import foot_bounds
 
     fig, axes = plt.subplots(4, 1, figsize=(8, 10), sharex=True)
-    runs = [(before, base, "before (start config)", "tab:gray"), (tuned, best, "tuned", "tab:blue")]
+    runs = [(before, base, before_label, "tab:gray"), (tuned, best, after_label, "tab:blue")]
     for run, config, name, color in runs:
         if run is None:
             continue

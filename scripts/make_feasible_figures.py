@@ -1,0 +1,36 @@
+"""Figures of the feasible motion for the docs: ``python scripts/make_feasible_figures.py [TUNE_DIR]``.
+
+Writes ``docs/figures/feasible_before_after.png`` (CoP against time with the foot's bounds and the
+joint torques, the default run beside ``examples/feasible.json``) and, given the folder of the
+``sts-pin tune`` run that learned it, ``docs/figures/feasible_convergence.png`` from its
+``evaluations.csv``.
+"""
+import csv
+import sys
+from pathlib import Path
+
+import sts_pin
+from sts_pin.cli import load_config
+from sts_pin.tune import _plot_before_after, _plot_convergence
+
+ROOT = Path(__file__).resolve().parents[1]
+OUT = ROOT / "docs" / "figures"
+
+
+def _float(text):
+    return None if text in ("", "None") else float(text)
+
+
+if __name__ == "__main__":
+    default = sts_pin.SimulationConfig()
+    feasible = load_config(str(ROOT / "examples" / "feasible.json"))
+    _plot_before_after(OUT / "feasible_before_after.png", sts_pin.simulate(default),
+                       sts_pin.simulate(feasible), default, feasible, None,
+                       "default (thesis limits and COMB start)", "feasible.json (learned)")
+    print(f"wrote {OUT / 'feasible_before_after.png'}")
+    if len(sys.argv) > 1:
+        with open(Path(sys.argv[1]) / "evaluations.csv") as f:
+            history = [{"evaluation": int(r["evaluation"]), "objective": float(r["objective"]),
+                        "max_cop_excess_m": _float(r["max_cop_excess_m"])} for r in csv.DictReader(f)]
+        _plot_convergence(OUT / "feasible_convergence.png", history)
+        print(f"wrote {OUT / 'feasible_convergence.png'}")
