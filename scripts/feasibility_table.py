@@ -47,9 +47,10 @@ def rows(run, config):
         out["COM at seat-off"] = "—"
     else:
         i = int(np.searchsorted(run.time, so - 1e-9))
-        out["seat-off"] = f"{so:.2f} s, {100 * (so - tr.start_time) / tr.duration:.0f} %"
-        out["COM at seat-off"] = (f"{(run.com_a[i, 0] - heel) * 100:.1f} cm behind heel, "
-                                  f"{-run.com_a_vel[i, 0]:.2f} m/s forward")
+        out["seat-off"] = f"{so:.2f} s, {100 * (so - tr.start_time) / tr.duration:.1f} %"
+        behind = (run.com_a[i, 0] - heel) * 100
+        where = f"{behind:.1f} cm behind" if behind >= 0 else f"{-behind:.1f} cm ahead of"
+        out["COM at seat-off"] = f"{where} the heel, {-run.com_a_vel[i, 0]:.2f} m/s forward"
     out["CoP range"] = (f"{cop['min_cop_x_m']:.3f} to {cop['max_cop_x_m']:.3f} m "
                         f"(foot {cop['foot_toe_x_m']:.3f} to {heel:.3f}); worst excess "
                         f"{cop['max_excess_m'] * 100:.1f} cm")
