@@ -149,6 +149,48 @@ def _simulate(args) -> int:
     return 0
 
 
+def _workers(args) -> int:
+    if not 1 <= args.workers <= 256:
+        raise ParameterError(f"--workers must be in [1, 256], got {args.workers}")
+    return args.workers
+
+
+def _study_dir(out: str):
+    from .results import check_output_dir
+    from pathlib import Path
+    d = Path(out)
+    if d.exists() and not d.is_dir():
+        raise ParameterError(f"--out {out}: exists and is not a folder")
+    if not d.exists():
+        check_output_dir(d)
+    return d
+
+
+def _sweep(args) -> int:
+    from .sweep import Sweep, read_runs, run_sweep
+
+    sweep = Sweep.from_toml(args.config)
+    out = _study_dir(args.out)
+    runs = run_sweep(sweep, out, _workers(args), args.scheduler, progress=not args.no_progress)
+    rows = read_runs(runs)
+    failed = [r for r in rows if r["status"] != "ok"]
+    print(f"wrote {runs} ({len(rows)} cases, {len(failed)} failed)")
+    for r in failed[:5]:
+        print(f"  case {r['case']}: {r['status']}: {r['error']}")
+    return 0
+
+
+def _sensitivity(args) -> int:
+    from .sensitivity import PARAMETERS, run_sensitivity
+
+    base = load_config(args.config) if args.config else SimulationConfig()
+    out = _study_dir(args.out)
+    table = run_sensitivity(out, base, args.param or PARAMETERS, args.step, _workers(args),
+                            args.scheduler, progress=not args.no_progress)
+    print(f"wrote {out}/sensitivity.csv, sensitivity.md and tornado plots ({len(table)} parameters)")
+    return 0
+
+
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # one line, status 2, as every other error
         self.exit(2, f"{self.prog}: error: {message}\n")
@@ -189,6 +231,31 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--set", action="append", metavar="PATH=VALUE",
                      help="override any parameter, e.g. model_a.pid.kp='(5e4,4e4,3e4)' or body.hat.mass=50")
     sim.set_defaults(func=_simulate)
+
+    def study_options(p):
+        p.add_argument("--out", required=True, help="output folder (re-running resumes it)")
+        p.add_argument("--workers", type=int, default=1, help="local processes, or Dask workers (default 1)")
+        p.add_argument("--scheduler", metavar="ADDRESS",
+                       help="run on a Dask cluster at ADDRESS, or 'local' for a LocalCluster "
+                            "(needs the sts_pin[dask] extra)")
+        p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    sw = sub.add_parser("sweep", help="run a grid or Latin-hypercube sample of scenarios into runs.csv",
+                        description="Run every case of a sweep file (a base scenario plus [grid] or "
+                                    "[sample]) and write DIR/runs.csv, one row per case with its "
+                                    "parameters, metrics and status. Re-running resumes.")
+    sw.add_argument("--config", required=True, metavar="SWEEP.toml", help="the sweep file")
+    study_options(sw)
+    sw.set_defaults(func=_sweep)
+    se = sub.add_parser("sensitivity", help="normalised sensitivities of the summary metrics (tornado plots)",
+                        description="Central-difference sensitivities d ln y / d ln p of peak torques, "
+                                    "tracking errors, CoP excursion and seat-off around a scenario.")
+    se.add_argument("--config", metavar="FILE", help="the scenario to perturb (default: the default run)")
+    se.add_argument("--param", action="append", metavar="PATH",
+                    help="a parameter to perturb (repeatable; default: gains, damping, cushions, "
+                         "seat, duration, HAT mass)")
+    se.add_argument("--step", type=float, default=0.05, help="relative step h (default 0.05)")
+    study_options(se)
+    se.set_defaults(func=_sensitivity)
     from .viz.cli import register
     register(sub)
     return parser

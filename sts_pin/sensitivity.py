@@ -1,0 +1,113 @@
+"""Normalised sensitivities ∂ln y / ∂ln p of the summary metrics around a scenario (thesis §1.4).
+
+Each parameter p (each joint's value of a per-joint parameter separately) is moved to p(1 ± h)
+and the whole run repeated; the central difference (y₊ − y₋) / (2 h y₀) estimates ∂ln y/∂ln p.
+The runs are an ordinary sweep (:mod:`sts_pin.sweep`), so they run on the same executors and
+resume the same way.
+"""
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+
+from .params import JOINTS, ParameterError, SimulationConfig
+from .paramtree import get_path, leaf_paths
+from .sweep import Sweep, column, read_runs, run_sweep
+
+PARAMETERS = ("model_a.pid.kp", "model_a.pid.kd", "model_a.pid.ki", "model_a.physiological_damping",
+              "model_v.com_stiffness", "model_v.com_damping", "model_v.learned_damping",
+              "model_v.cushion.stiffness", "model_v.cushion.damping", "model_a.seat.stiffness",
+              "trajectory.duration", "body.hat.mass")
+"""Default parameters: the gains, damping and cushion constants the thesis calls crucial, the
+seat, the movement duration and the trunk's mass."""
+METRICS = {"knee_net_max_N_m": "peak knee extension torque",
+           "hip_net_min_N_m": "peak hip extension torque (negative)",
+           "ankle_net_max_N_m": "peak ankle dorsiflexion torque",
+           "ankle_tracking_error_deg": "ankle tracking error", "knee_tracking_error_deg": "knee tracking error",
+           "hip_tracking_error_deg": "hip tracking error", "com_tracking_error_m": "COM tracking error",
+           "cop_max_x_m": "CoP excursion (largest x)", "seat_off_s": "seat-off time"}
+
+
+def _perturbations(base: SimulationConfig, parameters, step: float):
+    labels, cases = [], [{}]
+    for path in parameters:
+        if path not in leaf_paths():
+            raise ParameterError(f"--param {path}: unknown parameter path")
+        value = get_path(base, path)
+        parts = list(enumerate(value)) if isinstance(value, tuple) else [(None, value)]
+        for i, v in parts:
+            if not isinstance(v, float) or v == 0.0:
+                continue  # ∂ln y/∂ln p needs a non-zero number
+            label = path if i is None else f"{path}[{JOINTS[i] if len(value) == 3 else i}]"
+            for sign in (1, -1):
+                new = v * (1 + sign * step)
+                if i is None:
+                    cases.append({path: new})
+                else:
+                    t = list(value)
+                    t[i] = new
+                    cases.append({path: tuple(t)})
+            labels.append(label)
+    return labels, cases
+
+
+def run_sensitivity(out: str | Path, base: SimulationConfig | None = None, parameters=PARAMETERS,
+                    step: float = 0.05, workers: int = 1, scheduler: str | None = None,
+                    progress: bool = True) -> dict:
+    """Run the perturbed cases, write ``sensitivity.csv``, ``sensitivity.md`` and a tornado plot
+    per metric into ``out``; return {parameter: {metric: sensitivity}}."""
+    if not 0.0 < step < 0.5:
+        raise ParameterError(f"--step must be in (0, 0.5), got {step!r}")
+    base = base or SimulationConfig()
+    labels, cases = _perturbations(base, parameters, step)
+    sweep = Sweep(base, cases, sorted({p for c in cases for p in c}))
+    out = Path(out)
+    runs = read_runs(run_sweep(sweep, out / "runs", workers, scheduler, progress))
+    if runs[0]["status"] != "ok":
+        raise ParameterError(f"the base run failed: {runs[0]['error']}")
+    table: dict[str, dict[str, float]] = {}
+    for k, label in enumerate(labels):
+        plus, minus = runs[1 + 2 * k], runs[2 + 2 * k]
+        row = {}
+        for metric in METRICS:
+            y0, yp, ym = (column([r], metric)[0] for r in (runs[0], plus, minus))
+            ok = plus["status"] == minus["status"] == "ok" and abs(y0) > 1e-12
+            row[metric] = float((yp - ym) / (2 * step * y0)) if ok else float("nan")
+        table[label] = row
+    _write_tables(out, table, step)
+    _tornado(out, table)
+    return table
+
+
+def _write_tables(out: Path, table: dict, step: float) -> None:
+    metrics = list(METRICS)
+    with open(out / "sensitivity.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["parameter"] + metrics)
+        for label, row in table.items():
+            w.writerow([label] + [f"{row[m]:.4g}" for m in metrics])
+    lines = [f"Normalised sensitivity ∂ln y/∂ln p (central differences, p × (1 ± {step:g})).", "",
+             "| parameter | " + " | ".join(METRICS[m] for m in metrics) + " |",
+             "|---|" + "---|" * len(metrics)]
+    for label, row in table.items():
+        lines.append(f"| `{label}` | " + " | ".join(f"{row[m]:+.3f}" for m in metrics) + " |")
+    (out / "sensitivity.md").write_text("\n".join(lines) + "\n")
+
+
+def _tornado(out: Path, table: dict) -> None:
+    from matplotlib.figure import Figure
+
+    for metric, name in METRICS.items():
+        items = sorted(((abs(r[metric]), label, r[metric]) for label, r in table.items()
+                        if np.isfinite(r[metric])), reverse=True)[:15]
+        fig = Figure(figsize=(7, 0.35 * len(items) + 1.4), layout="constrained")
+        ax = fig.subplots()
+        ax.barh([i for i in range(len(items))][::-1], [v for _, _, v in items],
+                color=["#d62728" if v > 0 else "#1f77b4" for _, _, v in items])
+        ax.set_yticks(range(len(items))[::-1], [label for _, label, _ in items], fontsize=8)
+        ax.axvline(0, color="0.3", lw=0.8)
+        ax.set_xlabel("∂ln y / ∂ln p")
+        ax.set_title(f"Sensitivity of the {name}", fontsize=10)
+        fig.savefig(out / f"tornado_{metric}.png", dpi=110)
