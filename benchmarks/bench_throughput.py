@@ -1,0 +1,143 @@
+"""Throughput of whole runs and the rhs against its own Pinocchio floor, in one process:
+``python benchmarks/bench_throughput.py [--cases N] [--repeats N] [--out FILE]``.
+
+- rhs: median µs per ``System.rhs`` call at 40 states of a default run, and the time of the
+  Pinocchio calls that those rhs calls make (recorded, then replayed alone): their ratio is the
+  Python overhead around Pinocchio (target ≤ 3).
+- one run: median of build (system, static start, reachability check), solve and labelling
+  (outputs on the grid, peaks and events on the dense output).
+- throughput: cases per second of a sweep of N default 4 s runs with 1 and 2 local workers.
+
+Prints the machine and versions with the figures and writes them as JSON to ``--out`` (default
+``benchmarks/results/bench_throughput-<UTC time>.json``, git-ignored).
+"""
+from __future__ import annotations
+
+import argparse
+import datetime
+import json
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from bench_solve import RESULTS, machine  # noqa: E402
+
+import sts_pin  # noqa: E402
+from sts_pin import body as body_module  # noqa: E402
+from sts_pin.results import label  # noqa: E402
+from sts_pin.simulate import build, solve  # noqa: E402
+from sts_pin.sweep import Sweep, run_sweep  # noqa: E402
+
+
+def rhs_against_pinocchio(system, states, repeats: int = 200) -> dict:
+    """µs per rhs call, and µs of the Pinocchio calls it makes (replayed alone)."""
+    pin = body_module.pin
+    recorded: list = []
+    originals = {}
+    for name in dir(pin):
+        fn = getattr(pin, name)
+        if callable(fn) and type(fn).__name__ == "builtin_function_or_method":
+            originals[name] = fn
+
+            def wrapper(*args, _fn=fn, **kwargs):
+                recorded.append((_fn, args, kwargs))
+                return _fn(*args, **kwargs)
+            setattr(pin, name, wrapper)
+    try:
+        calls_per_state = []
+        for t, x in states:
+            start = len(recorded)
+            system.rhs(t, x)
+            calls_per_state.append(recorded[start:])
+    finally:
+        for name, fn in originals.items():
+            setattr(pin, name, fn)
+
+    def timed(fn):
+        best = []
+        for _ in range(5):
+            t0 = time.perf_counter()
+            for _ in range(repeats):
+                fn()
+            best.append((time.perf_counter() - t0) / repeats)
+        return min(best)
+
+    rhs_s = statistics.median(timed(lambda t=t, x=x: system.rhs(t, x)) for t, x in states)
+    pin_s = statistics.median(timed(lambda calls=calls: [f(*a, **k) for f, a, k in calls])
+                              for calls in calls_per_state)
+    return {"rhs_us": rhs_s * 1e6, "pinocchio_us": pin_s * 1e6, "ratio": rhs_s / pin_s,
+            "pinocchio_calls_per_rhs": statistics.median(len(c) for c in calls_per_state)}
+
+
+def one_run(repeats: int) -> dict:
+    config = sts_pin.SimulationConfig()
+    times = {"build": [], "solve": [], "label": []}
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        system, init = build(config)
+        t1 = time.perf_counter()
+        sol, stats = solve(system, init.x, config)
+        t2 = time.perf_counter()
+        label(system, init, sol, stats, config)
+        t3 = time.perf_counter()
+        for key, seconds in zip(times, (t1 - t0, t2 - t1, t3 - t2)):
+            times[key].append(seconds)
+    out = {k: statistics.median(v) for k, v in times.items()}
+    out["build_plus_label_over_solve"] = (out["build"] + out["label"]) / out["solve"]
+    out["nfev"], out["njev"] = stats["nfev"], stats["njev"]
+    idx = np.linspace(0, sol.y.shape[1] - 1, 40).astype(int)
+    out["rhs"] = rhs_against_pinocchio(system, [(float(sol.t[i]), sol.y[:, i].copy()) for i in idx])
+    return out
+
+
+def throughput(cases: int) -> dict:
+    # distinct cases (distinct keys), all the default motion to within 1e-9 of a gain
+    sweep = Sweep(sts_pin.SimulationConfig(),
+                  [{"model_v.com_stiffness": 1e6 * (1 + 1e-9 * i)} for i in range(cases)],
+                  ["model_v.com_stiffness"])
+    out = {}
+    for workers in (1, 2):
+        with tempfile.TemporaryDirectory() as tmp:
+            t0 = time.perf_counter()
+            run_sweep(sweep, tmp, workers, progress=False)
+            wall = time.perf_counter() - t0
+        out[f"{workers}_workers"] = {"wall_s": wall, "cases_per_s": cases / wall}
+    out["scaling"] = out["2_workers"]["cases_per_s"] / out["1_workers"]["cases_per_s"]
+    return out
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cases", type=int, default=16)
+    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--out", type=Path, default=None)
+    args = parser.parse_args()
+    report = {"machine": machine(), "one_run": one_run(args.repeats), "throughput": throughput(args.cases)}
+    r, th = report["one_run"], report["throughput"]
+    m = report["machine"]
+    print(f"{m['cpu']}, {m['cores']} cores; python {m['python']}, numpy {m['numpy']}, "
+          f"scipy {m['scipy']}, pinocchio {m['pinocchio']}")
+    print(f"one default run (median of {args.repeats}): build {r['build']:.3f} s, solve {r['solve']:.3f} s "
+          f"({r['nfev']} rhs calls, {r['njev']} Jacobians), label {r['label']:.3f} s; "
+          f"(build + label) / solve = {r['build_plus_label_over_solve']:.2f}")
+    print(f"rhs {r['rhs']['rhs_us']:.1f} us per call, its {r['rhs']['pinocchio_calls_per_rhs']:.0f} "
+          f"Pinocchio calls {r['rhs']['pinocchio_us']:.1f} us: ratio {r['rhs']['ratio']:.2f}")
+    for w in (1, 2):
+        t = th[f"{w}_workers"]
+        print(f"sweep of {args.cases} default runs, {w} worker(s): {t['wall_s']:.1f} s, "
+              f"{t['cases_per_s']:.2f} cases/s")
+    print(f"scaling 1 -> 2 workers: {th['scaling']:.2f}x")
+    out = args.out or RESULTS / ("bench_throughput-" + datetime.datetime.now(datetime.timezone.utc)
+                                 .strftime("%Y%m%dT%H%M%SZ") + ".json")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(report, indent=2) + "\n")
+    print(f"wrote {out}")
+
+
+if __name__ == "__main__":
+    main()
