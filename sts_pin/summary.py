@@ -248,3 +248,12 @@ def build_summary(r, init, stats, config: SimulationConfig, observer, sol) -> di
         summary["parameters"]["trajectory_csv"] = system.trajectory.path
         summary["parameters"]["trajectory_csv_sha256"] = system.trajectory.sha256
     return summary
+
+
+def intervals(time: np.ndarray, mask: np.ndarray) -> list[tuple[float, float]]:
+    """[start, end] times of each run of consecutive True samples of a sampled ``mask``."""
+    out = []
+    idx = np.flatnonzero(np.diff(np.concatenate([[0], np.asarray(mask).astype(int), [0]])))
+    for a, b in zip(idx[::2], idx[1::2]):
+        out.append((float(time[a]), float(time[b - 1])))
+    return out
