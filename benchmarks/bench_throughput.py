@@ -41,7 +41,8 @@ def rhs_against_pinocchio(system, states, repeats: int = 200) -> dict:
     originals = {}
     for name in dir(pin):
         fn = getattr(pin, name)
-        if callable(fn) and type(fn).__name__ == "builtin_function_or_method":
+        if type(fn).__name__ in ("function", "builtin_function_or_method") and not name.startswith("_") \
+                and type(fn).__module__ == "Boost.Python":
             originals[name] = fn
 
             def wrapper(*args, _fn=fn, **kwargs):
