@@ -90,6 +90,9 @@ def config_from_args(args) -> SimulationConfig:
     if args.trajectory:  # a CSV replaces the parametric COMB, whatever the config held
         config = config.replace(trajectory=SimulationConfig().trajectory,
                                 trajectory_csv=args.trajectory, trajectory_csv_sha256=None)
+    if (args.height, args.mass, args.legs) != (None, None, None):
+        from .subject import scale_subject
+        config = scale_subject(config, args.height, args.mass, args.legs)
     flags = {"method": args.method, "rtol": args.rtol, "atol": args.atol, "dt": args.dt,
              "t_end": args.t_end, "ankle_deg": args.ankle_deg}
     if args.fd_jacobian:
@@ -225,6 +228,12 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--ankle-deg", type=float, default=None,
                      help="seated ankle angle that picks the initial posture (default 90; with the "
                           "thesis's body and COMB the seated postures run from 83.94 to 90)")
+    sim.add_argument("--height", type=float, default=None,
+                     help="scale the body to a subject this tall, m (1.0-2.3; the thesis's: 1.72)")
+    sim.add_argument("--mass", type=float, default=None,
+                     help="scale the body to a subject this heavy, kg (20-250; the thesis's: 72.6)")
+    sim.add_argument("--legs", type=int, choices=(1, 2), default=None,
+                     help="1: the thesis's chain (the trunk on one leg); 2: both legs lumped in the chain")
     sim.add_argument("--config", metavar="FILE",
                      help="start from these parameters: a TOML scenario (a run's scenario.toml "
                           "repeats it), a JSON file, or a run's summary.json")

@@ -122,12 +122,22 @@ class BodyParameters:
     chain is the HAT plus one leg of this subject (DESIGN.md §2)."""
     gravity: float = 9.81
     """Magnitude of gravity, m/s², acting along −y."""
+    stature: float = 1.72
+    """The subject's height, m: the Table 1 lengths (ankle to head top 0.44 + 0.385 + 0.83 m)
+    plus an ankle height of 0.039 H (Winter 2009 Table 4.1) give about 1.72 m. Reported, and the
+    reference from which :func:`sts_pin.subject.scale_subject` scales lengths."""
+    legs: int = 1
+    """How many legs the foot, shank and thigh links stand for: 1 is the thesis's chain (the
+    trunk on one leg, DESIGN.md §2); 2 lumps both legs (leg masses and inertias doubled)."""
 
     def __post_init__(self) -> None:
         if tuple(getattr(link, "name", None) for link in self.links) != LINKS:
             raise ParameterError(f"links must be named {LINKS} in that order")
         _in_range("subject_mass", self.subject_mass, 20.0, 250.0, "kg")
         _positive("gravity", self.gravity, 30.0, "m/s²")
+        _in_range("stature", self.stature, 1.0, 2.3, "m")
+        if self.legs not in (1, 2) or isinstance(self.legs, bool):
+            raise ParameterError(f"legs must be 1 or 2, got {self.legs!r}")
 
     @property
     def total_mass(self) -> float:

@@ -157,7 +157,7 @@ def coerce(value: Any, kind, path: str) -> Any:
 
 def _field_names(cls) -> list[str]:
     if cls is BodyParameters:
-        return [f"{name}.*" for name in LINKS] + ["subject_mass", "gravity"]
+        return [f"{name}.*" for name in LINKS] + [f.name for f in dataclasses.fields(cls) if f.name != "links"]
     return [f.name for f in dataclasses.fields(cls)]
 
 

@@ -214,9 +214,12 @@ def build_summary(r, init, stats, config: SimulationConfig, observer, sol) -> di
     for key, name in (("cushion_v", "model_v"), ("cushion_a", "model_a")):
         cushion[name] = {j: (an.peak(lambda o, i=i, key=key: o[key][:, i])[0]
                              if an.out[key][:, i].any() else 0.0) for i, j in enumerate(JOINTS)}
+    from .subject import describe
+    legs = "one leg" if config.body.legs == 1 else "both legs lumped"
     summary = {
-        "model": "HAT on one leg of a %.1f kg subject (Table 1 masses are Dumas 2007 fractions); "
-                 "rigid joints, foot fixed at GTC" % mass,
+        "model": "HAT on %s of a %.2f m, %.1f kg subject (Table 1 masses are Dumas 2007 fractions); "
+                 "rigid joints, foot fixed at GTC" % (legs, config.body.stature, mass),
+        "subject": describe(config),
         "convention": "x posterior, y up; angles relative about z, CCW positive; standing = ankle 90, "
                       "knee 0, hip 0 deg; positive torque = ankle dorsiflexion, knee extension, hip flexion",
         "peak_net_torque": peak_torques(an, "tau_net", mass),
