@@ -7,7 +7,8 @@ over bounded decision variables (:func:`variables`): the COMB shape (axis window
 monotone knots per axis, :class:`~sts_pin.trajectory.KnotTrajectory`; thesis endpoints fixed), the
 planned seat-off (time, unloading duration, sag compensation), the CNS's own parameters (C_P,
 R_D, R3) and the seated ankle angle within its posture family; optionally the duration
-(``--free-duration``, [1.5, 3.3] s) and the seated COMB start x (``--free-start``: feet placed
+(``--free-duration``, [1.5, 3.5] s; the run is extended to end at least 0.3 s after
+the movement) and the seated COMB start x (``--free-start``: feet placed
 back, [0.25, start] m). Every variable is scaled to [0, 1] for the optimizer (log scale for
 gains).
 
@@ -48,6 +49,9 @@ from .params import JOINTS, ParameterError, SimulationConfig
 
 THESIS_TRACKING_DEG = np.array([1.0, 3.0, 4.0])  # §6.2
 FAILED = 1000.0
+SETTLE = 0.3
+"""Time after the movement the run lasts at least (for the static-end check), s; the default
+movement ends 0.39 s before t_end."""
 
 
 @dataclass(frozen=True)
@@ -97,7 +101,7 @@ def variables(base: SimulationConfig, free_duration: bool = False, free_start: b
                             log=True, doc=f"R3 {j}, N m s/rad"))
     out.append(Variable("initial.ankle_deg", lim.min_deg[0], lim.max_deg[0], doc="seated ankle, deg"))
     if free_duration:
-        out.append(Variable("trajectory.duration", 1.5, 3.3, doc="movement duration, s"))
+        out.append(Variable("trajectory.duration", 1.5, 3.5, doc="movement duration, s"))
     if free_start:
         out.append(Variable("trajectory.start[0]", 0.25, base.trajectory.start[0],
                             doc="seated COMB x (feet placed back), m"))
@@ -127,7 +131,11 @@ def decode(u: np.ndarray, base: SimulationConfig, spec: list[Variable]) -> Simul
                              learned_damping=tuple(v[f"model_v.learned_damping[{j}]"] for j in JOINTS),
                              seat_plan=plan)
     initial = dataclasses.replace(base.initial, ankle_deg=v["initial.ankle_deg"])
-    return base.replace(trajectory=tr, model_v=mv, initial=initial)
+    solver = base.solver
+    settle = tr.start_time + tr.duration + SETTLE
+    if settle > solver.t_end:  # a long free duration: leave time to come to rest
+        solver = dataclasses.replace(solver, t_end=round(settle, 6))
+    return base.replace(trajectory=tr, model_v=mv, initial=initial, solver=solver)
 
 
 def encode(base: SimulationConfig, spec: list[Variable]) -> np.ndarray:
@@ -462,7 +470,7 @@ def register(subparsers) -> None:
     p.add_argument("--popsize", type=int, default=None, help="CMA-ES population (default 4 + 3 ln n)")
     p.add_argument("--objective", choices=OBJECTIVES, default="effort",
                    help="effort + penalties (default), or the worst CoP excess + the other penalties")
-    p.add_argument("--free-duration", action="store_true", help="learn the duration in [1.5, 3.3] s")
+    p.add_argument("--free-duration", action="store_true", help="learn the duration in [1.5, 3.5] s")
     p.add_argument("--free-start", action="store_true",
                    help="learn the seated COMB x in [0.25, start] m (feet placed back)")
     p.add_argument("--config", metavar="JSON", help="start from these parameters (JSON or summary.json)")

@@ -32,6 +32,11 @@ def test_encode_decode_round_trip():
     assert config.model_v.com_stiffness == pytest.approx(1e6)
     assert config.initial.ankle_deg == pytest.approx(90.0)
     assert [v.name for v in spec][-1] == "trajectory.duration"
+    assert config.solver.t_end == 4.0  # 0.5 + 3.11 + 0.3 s fits
+    u = encode(base, spec)
+    u[-1] = 1.0  # the longest duration, 3.5 s: the run is extended to rest 0.3 s after it
+    long = decode(u, base, spec)
+    assert long.trajectory.duration == pytest.approx(3.5) and long.solver.t_end == pytest.approx(4.3)
     ankle = [v for v in spec if v.name == "initial.ankle_deg"][0]
     assert (ankle.lower, ankle.upper) == (78.0, 90.0)  # the model-V ankle limits (Table 5)
 
