@@ -1,12 +1,15 @@
 """Figures of the feasible motion for the docs: ``python scripts/make_feasible_figures.py [TUNE_DIR]``.
 
 Writes ``docs/figures/feasible_before_after.png`` (CoP against time with the foot's bounds and the
-joint torques, the default run beside ``examples/feasible.json``) and, given the folder of the
+joint torques, the default run beside ``examples/feasible.json``), ``feasible_postures.png``
+(its stick figures) and, given the folder of the
 ``sts-pin tune`` run that learned it, ``docs/figures/feasible_convergence.png`` from its
 ``evaluations.csv``.
 """
 import csv
+import shutil
 import sys
+import tempfile
 from pathlib import Path
 
 import sts_pin
@@ -24,10 +27,18 @@ def _float(text):
 if __name__ == "__main__":
     default = sts_pin.SimulationConfig()
     feasible = load_config(str(ROOT / "examples" / "feasible.json"))
-    _plot_before_after(OUT / "feasible_before_after.png", sts_pin.simulate(default),
-                       sts_pin.simulate(feasible), default, feasible, None,
+    run = sts_pin.simulate(feasible)
+    _plot_before_after(OUT / "feasible_before_after.png", sts_pin.simulate(default), run,
+                       default, feasible, None,
                        "default (thesis limits and COMB start)", "feasible.json (learned)")
     print(f"wrote {OUT / 'feasible_before_after.png'}")
+    with tempfile.TemporaryDirectory() as tmp:
+        from sts_pin.tables import load_tables
+        from sts_pin.viz.plots import plot_all
+        run.write(Path(tmp) / "run")
+        plot_all(load_tables(Path(tmp) / "run"), Path(tmp) / "figures")
+        shutil.copy(Path(tmp) / "figures" / "postures.png", OUT / "feasible_postures.png")
+    print(f"wrote {OUT / 'feasible_postures.png'}")
     if len(sys.argv) > 1:
         with open(Path(sys.argv[1]) / "evaluations.csv") as f:
             history = [{"evaluation": int(r["evaluation"]), "objective": float(r["objective"]),
