@@ -9,7 +9,7 @@ function that needs them is called.
 
 Both take a :class:`~sts_pin.tables.Tables`, an object with a ``.tables()`` method (a
 :class:`~sts_pin.results.Result`), or the path of an output folder of ``sts-pin simulate``.
-Conventions (DESIGN.md §1): world x posterior, y up, the person faces −x; joint angles in the
+Conventions (docs/MODEL.md, Conventions): world x posterior, y up, the person faces −x; joint angles in the
 thesis's relative D-H convention (ankle 90° = shank vertical, knee 0° straight and negative when
 flexed, hip positive = trunk flexed forward).
 """
@@ -90,8 +90,9 @@ def link_lengths(body=None) -> dict[str, float]:
     return {link.name: float(link.length) for link in body.links}
 
 
-def joint_positions(tables: Tables, model: str = "A", body=None) -> dict[str, np.ndarray]:
-    """Sagittal positions (N × 2 arrays of world x, y in m) of the chain's points over time.
+def joint_positions(tables: Tables, model: str = "A", body=None, index=None) -> dict[str, np.ndarray]:
+    """Sagittal positions (N × 2 arrays of world x, y in m) of the chain's points over time
+    (only at the samples ``index`` when given, then N = len(index)).
 
     Keys: ``toe`` (GTC, x = 0), ``ankle``, ``knee``, ``hip``, ``head`` (the HAT's far end) and
     ``heel`` (from ``summary["foot"]["heel_x_m"]``, default 0.16 m). ``model`` is ``"A"`` or
@@ -102,6 +103,8 @@ def joint_positions(tables: Tables, model: str = "A", body=None) -> dict[str, np
 
     chain = Body(body or body_parameters(tables))
     q = np.radians(np.column_stack([tables.angles[f"{j}_{model}"] for j in ("ankle", "knee", "hip")]))
+    if index is not None:
+        q = q[np.asarray(index, dtype=int)]
     points = np.array([chain.joint_points(qk) for qk in q])  # N × (ankle, knee, hip, head) × 2
     n = len(q)
     pts = {"toe": np.zeros((n, 2))}

@@ -2,7 +2,7 @@
 
 The scene, under ``/meshcat/sts``:
 
-- ``sts`` is the root node, rotated +90° about x: the library's world is y-up (DESIGN.md §1)
+- ``sts`` is the root node, rotated +90° about x: the library's world is y-up (docs/MODEL.md)
   while meshcat's is z-up, so world (x, y, z) is drawn at meshcat (x, −z, y);
 - ``sts/model_a/visuals/...``: model-A (the body), solid, from the URDF's box visuals through
   :class:`pinocchio.visualize.MeshcatVisualizer`;

@@ -11,24 +11,42 @@ no GUI backend: rendering is Agg for PNG and the SVG backend for SVG). Every fig
 - ``forces``: seat force, ground reaction force, centre of pressure against the foot's extent and
   the COM-A tracking error against time.
 
-Drawing convention, stated in every caption: world x is posterior and y up (DESIGN.md §1), drawn
-with x increasing to the right, so the person faces LEFT (−x) and rises towards the left.
+Drawing convention, stated in every caption: world x is posterior and y up (docs/MODEL.md,
+Conventions), drawn with x increasing to the right, so the person faces LEFT (−x) and rises
+towards the left.
+
+:data:`BUILDERS` maps each figure's name to the function that draws it; another module adds a
+figure with :func:`register` and :func:`plot_all` writes it too. :func:`plot_all` writes into a
+temporary folder beside the target and moves it into place only when every figure is written.
+
+Speed (``sts-pin plot`` on the default run, 12 files): captions are wrapped once with
+:mod:`textwrap` instead of by matplotlib's per-word ``wrap=True`` measuring, and the
+figures have fixed margins (constrained layout cost as much as drawing), titles a fixed height,
+the posture strip is one axes, and SVG text is kept as text (``svg.fonttype = "none"``).
 """
 from __future__ import annotations
 
+import contextlib
+import os
+import shutil
+import tempfile
+import textwrap
+from dataclasses import dataclass
 from os import PathLike
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Polygon, Rectangle
 
 from . import _as_tables, _summary_get, body_parameters, joint_positions, model_v_limits
+from ..params import ParameterError
 from ..tables import JOINTS, Tables
 
-#: Names of the figures :func:`plot_all` writes (without extension).
-FIGURES = ("joint_ankle", "joint_knee", "joint_hip", "com_paths", "postures", "forces")
+#: Allowed PNG resolutions (dots per inch) and stick-figure counts of the posture strip.
+DPI_RANGE = (20, 1200)
+POSTURES_RANGE = (1, 20)
 
 _C_V = "#1f77b4"   # model-V / COM-V
 _C_A = "#d62728"   # model-A / COM-A
@@ -36,7 +54,8 @@ _C_B = "black"     # COMB
 _C_PID = "#2ca02c"
 _C_NET = "#9467bd"
 
-_ORIENTATION = ("World x is posterior, y up; drawn with x to the right, so the person faces left (−x).")
+_ORIENTATION = ("World x is posterior, y up (docs/MODEL.md, Conventions); drawn with x to the right, "
+                "so the person faces left (−x).")
 
 _JOINT_TEXT = {
     "ankle": ("Ankle angle θ_ankle = shank relative to foot (relative D-H angle about z, "
@@ -69,17 +88,43 @@ def _mark_events(ax, events: dict[str, float], label: bool = False) -> None:
                         textcoords="offset points", ha="left", va="top", fontsize=7, color="0.35")
 
 
-def _caption(fig: Figure, text: str, bottom: float = 0.01) -> None:
-    fig.text(0.01, bottom, text, ha="left", va="bottom", fontsize=7.5, wrap=True, color="0.2")
+_PNG_COMPRESSION = 3
+"""zlib level of the PNGs: level 6 (PIL's default) costs twice the time for 5 % smaller files."""
+
+_CHAR_EM = 0.55
+"""Mean character width of DejaVu Sans in ems, for wrapping captions without measuring them."""
+
+
+def _caption(fig: Figure, text: str, bottom: float = 0.01, fontsize: float = 7.5) -> None:
+    width_pt = 0.97 * fig.get_figwidth() * 72.0
+    lines = textwrap.fill(text, width=max(20, int(width_pt / (_CHAR_EM * fontsize))))
+    fig.text(0.01, bottom, lines, ha="left", va="bottom", fontsize=fontsize, color="0.2")
+
+
+def _title(ax, text: str, **kwargs) -> None:
+    """``ax.set_title`` at a fixed height: matplotlib's automatic title placement measures
+    every tick label of the axes at each draw."""
+    ax.set_title(text, y=1.0, **kwargs)
+
+
+def _grid(fig: Figure, *, left: float, right: float, top: float, bottom: float,
+          hgap: float = 0.0, wgap: float = 0.0, nrows: int = 1, ncols: int = 1) -> dict:
+    """GridSpec margins and gaps given in inches. Fixed margins instead of a layout engine:
+    constrained layout cost as much as drawing the figure."""
+    w, h = fig.get_size_inches()
+    ax_h = (h - top - bottom - (nrows - 1) * hgap) / nrows
+    ax_w = (w - left - right - (ncols - 1) * wgap) / ncols
+    return {"left": left / w, "right": 1 - right / w, "top": 1 - top / h, "bottom": bottom / h,
+            "hspace": hgap / ax_h, "wspace": wgap / ax_w}
 
 
 def _save(fig: Figure, out_dir: Path, name: str, dpi: int) -> list[Path]:
-    paths = []
-    for ext in ("png", "svg"):
-        path = out_dir / f"{name}.{ext}"
-        fig.savefig(path, dpi=dpi if ext == "png" else None)
-        paths.append(path)
-    return paths
+    import matplotlib
+    png, svg = out_dir / f"{name}.png", out_dir / f"{name}.svg"
+    fig.savefig(png, dpi=dpi, pil_kwargs={"compress_level": _PNG_COMPRESSION})
+    with matplotlib.rc_context({"svg.fonttype": "none"}):  # text as <text>: half the time
+        fig.savefig(svg)
+    return [png, svg]
 
 
 def _peak_text(t: np.ndarray, y: np.ndarray) -> str:
@@ -95,9 +140,9 @@ def joint_figure(tables: Tables, joint: str, limits=None) -> Figure:
     limits = limits or model_v_limits(tables)
     t = tables.time
     ev = _events(tables)
-    fig = Figure(figsize=(7.5, 7.8), layout="constrained")
-    fig.get_layout_engine().set(rect=(0, 0.09, 1, 0.91))
-    ax_a, ax_e, ax_t = fig.subplots(3, 1, sharex=True, height_ratios=(3, 1.2, 3))
+    fig = Figure(figsize=(7.5, 7.8))
+    ax_a, ax_e, ax_t = fig.subplots(3, 1, sharex=True, height_ratios=(3, 1.2, 3), gridspec_kw=_grid(
+        fig, left=0.75, right=0.12, top=0.62, bottom=1.35, hgap=0.42, nrows=3))
     v, a = tables.angles[f"{joint}_V"], tables.angles[f"{joint}_A"]
     ax_a.plot(t, v, color=_C_V, ls="--", lw=1.6, label="model-V")
     ax_a.plot(t, a, color=_C_A, lw=1.4, label="model-A")
@@ -117,7 +162,7 @@ def joint_figure(tables: Tables, joint: str, limits=None) -> Figure:
     pad = 0.08 * max(yhi - ylo, 2.0)
     ax_a.set_ylim(ylo - pad, yhi + pad)
     ax_a.set_ylabel(f"θ_{joint} (deg)")
-    ax_a.set_title(f"(a) {joint} joint angle", loc="left", fontsize=10)
+    _title(ax_a, f"(a) {joint} joint angle", loc="left", fontsize=10)
     ax_a.legend(fontsize=8, loc="best")
     _mark_events(ax_a, ev, label=True)
 
@@ -125,7 +170,7 @@ def joint_figure(tables: Tables, joint: str, limits=None) -> Figure:
     ax_e.plot(t, err, color="0.2", lw=1.0)
     ax_e.axhline(0.0, color="0.7", lw=0.6)
     ax_e.set_ylabel("A − V (deg)")
-    ax_e.set_title(f"tracking error, max |A − V| = {np.nanmax(np.abs(err)):.2f}°", loc="left", fontsize=9)
+    _title(ax_e, f"tracking error, max |A − V| = {np.nanmax(np.abs(err)):.2f}°", loc="left", fontsize=9)
     _mark_events(ax_e, ev)
 
     pid, net = tables.torques[f"{joint}_pid"], tables.torques[f"{joint}_net"]
@@ -134,9 +179,9 @@ def joint_figure(tables: Tables, joint: str, limits=None) -> Figure:
     ax_t.axhline(0.0, color="0.7", lw=0.6)
     ax_t.set_ylabel(f"τ_{joint} (N m)")
     ax_t.set_xlabel("time (s)")
-    ax_t.set_title(f"(b) {joint} joint torque of model-A", loc="left", fontsize=10)
+    _title(ax_t, f"(b) {joint} joint torque of model-A", loc="left", fontsize=10)
     ax_t.legend(fontsize=8, loc="best")
-    ax_t.set_title("PID: " + _peak_text(t, pid).replace("\n", "; ") + "\nnet: "
+    _title(ax_t, "PID: " + _peak_text(t, pid).replace("\n", "; ") + "\nnet: "
                    + _peak_text(t, net).replace("\n", "; "), loc="right", fontsize=7, color="0.25")
     _mark_events(ax_t, ev)
     for ax in (ax_a, ax_e, ax_t):
@@ -151,17 +196,18 @@ def joint_figure(tables: Tables, joint: str, limits=None) -> Figure:
 def com_figure(tables: Tables) -> Figure:
     """COMB, COM-V and COM-A paths in the sagittal plane."""
     c = tables.com
-    fig = Figure(figsize=(7.0, 5.8), layout="constrained")
-    fig.get_layout_engine().set(rect=(0, 0.1, 1, 0.9))
-    ax = fig.subplots()
+    fig = Figure(figsize=(7.0, 5.8))
+    ax = fig.subplots(gridspec_kw=_grid(fig, left=0.8, right=0.12, top=0.35, bottom=1.25))
     ax.plot(c["comb_x"], c["comb_y"], color=_C_B, ls="--", lw=1.6, label="COMB (desired)")
     ax.plot(c["com_v_x"], c["com_v_y"], color=_C_V, lw=1.4, label="COM-V (model-V)")
     ax.plot(c["com_a_x"], c["com_a_y"], color=_C_A, lw=1.2, label="COM-A (model-A)")
-    for key, col in (("comb", _C_B), ("com_a", _C_A)):
-        ax.plot(c[f"{key}_x"][0], c[f"{key}_y"][0], "o", color=col, ms=5, mfc="white")
-        ax.plot(c[f"{key}_x"][-1], c[f"{key}_y"][-1], "s", color=col, ms=5, mfc="white")
-    ax.plot([0.3516, 0.0973], [0.6466, 0.9574], "*", color="goldenrod", ms=11, zorder=5,
-            label="thesis COMB start/end (§6.1)")
+    # Thesis stars underneath, large and pale; the run's start/end markers hollow on top, so
+    # both show where they coincide.
+    ax.plot([0.3516, 0.0973], [0.6466, 0.9574], "*", color="goldenrod", alpha=0.55, ms=20,
+            mec="none", zorder=3, label="thesis COMB start/end (§6.1)")
+    for key, col, ms in (("comb", _C_B, 8), ("com_a", _C_A, 5)):
+        ax.plot(c[f"{key}_x"][0], c[f"{key}_y"][0], "o", color=col, ms=ms, mfc="none", mew=1.3, zorder=6)
+        ax.plot(c[f"{key}_x"][-1], c[f"{key}_y"][-1], "s", color=col, ms=ms, mfc="none", mew=1.3, zorder=6)
     toe = _summary_get(tables.summary, "foot", "toe_x_m", default=0.0)
     heel = _summary_get(tables.summary, "foot", "heel_x_m", default=0.16)
     ankle = _summary_get(tables.summary, "foot", "ankle_x_m", default=0.11)
@@ -172,7 +218,7 @@ def com_figure(tables: Tables) -> Figure:
     ax.set_aspect("equal", adjustable="datalim")
     ax.grid(alpha=0.25)
     ax.legend(fontsize=8, loc="lower left")
-    ax.set_title("Centre-of-mass paths, sit to stand (circle: start, square: end)", fontsize=10)
+    _title(ax, "Centre-of-mass paths, sit to stand (circle: start, square: end)", fontsize=10)
     err = np.hypot(c["com_a_x"] - c["comb_x"], c["com_a_y"] - c["comb_y"])
     _caption(fig, "COMB: desired path commanded to model-V's COM PD; COM-V / COM-A: whole-body "
              "COM (four links, foot included) of model-V / model-A; max |COM-A − COMB| = "
@@ -182,70 +228,81 @@ def com_figure(tables: Tables) -> Figure:
     return fig
 
 
-def _draw_scene(ax, tables: Tables) -> None:
+#: Horizontal distance between neighbouring stick figures of the posture strip, m.
+POSTURE_SPACING = 1.15
+
+
+def _draw_scene(ax, tables: Tables, dx: float = 0.0) -> None:
+    """Foot and seat of one stick figure, shifted ``dx`` along x (the ground is drawn once)."""
     summ = tables.summary
     toe = _summary_get(summ, "foot", "toe_x_m", default=0.0)
     heel = _summary_get(summ, "foot", "heel_x_m", default=0.16)
-    ax.axhline(0.0, color="0.4", lw=1.0)
-    ax.add_patch(Rectangle((-1.0, -0.05), 3.0, 0.05, color="0.88", zorder=0))
+    ankle = _summary_get(summ, "foot", "ankle_x_m", default=0.11)
     if _summary_get(summ, "seat", "enabled", default=False):
         h = _summary_get(summ, "seat", "height_m")
         x = _summary_get(summ, "seat", "x_m")
         if h is not None and x is not None:
-            front, back = x - 0.22, x + 0.12
+            front, back = dx + x - 0.22, dx + x + 0.12
             ax.add_patch(Rectangle((front, h - 0.04), back - front, 0.04, color="#c8b28a", zorder=1))
             for leg in (front + 0.02, back - 0.04):
                 ax.add_patch(Rectangle((leg, 0.0), 0.02, h - 0.04, color="#c8b28a", zorder=1))
-    ax.add_patch(Polygon([(toe, 0.0), (heel, 0.0), (heel, 0.045), (0.11, 0.07)],
+    ax.add_patch(Polygon([(dx + toe, 0.0), (dx + heel, 0.0), (dx + heel, 0.045), (dx + ankle, 0.07)],
                          closed=True, color="0.5", zorder=2))
 
 
-def _stick(ax, pts: dict[str, np.ndarray], i: int, head: bool = False, **style) -> None:
-    chain = np.array([pts[k][i] for k in ("ankle", "knee", "hip", "head")])
+def _stick(ax, pts: dict[str, np.ndarray], i: int, dx: float = 0.0, head: bool = False, **style) -> None:
+    chain = np.array([pts[k][i] for k in ("ankle", "knee", "hip", "head")]) + (dx, 0.0)
     ax.plot(chain[:, 0], chain[:, 1], **style)
     if head:  # a head drawn inside the HAT's far end, as a visual cue only
         d = chain[3] - chain[2]
         centre = chain[3] - 0.1 * d / max(np.hypot(*d), 1e-9)
         ax.add_patch(Circle(centre, 0.1, fill=False, lw=2.0, color=style.get("color"),
-                            zorder=style.get("zorder", 4)))
+                            alpha=style.get("alpha"), zorder=style.get("zorder", 4)))
 
 
 def postures_figure(tables: Tables, n: int = 8, body=None) -> Figure:
-    """Figure 15 analogue: model-A stick figures at ``n`` evenly spaced times."""
+    """Figure 15 analogue: model-A stick figures at ``n`` evenly spaced times, side by side
+    (each :data:`POSTURE_SPACING` m to the right of the previous, on one axes)."""
     t = tables.time
     ev = _events(tables)
     t0 = ev.get("onset", float(t[0]))
     t1 = ev.get("end of rise", float(t[-1]))
     if not t1 > t0:
         t0, t1 = float(t[0]), float(t[-1])
-    times = np.linspace(t0, t1, n)
-    idx = [int(np.argmin(np.abs(t - ti))) for ti in times]
-    pa = joint_positions(tables, "A", body)
-    pv = joint_positions(tables, "V", body)
+    idx = np.abs(t[:, None] - np.linspace(t0, t1, n)[None, :]).argmin(axis=0)
+    pa = joint_positions(tables, "A", body, index=idx)
+    pv = joint_positions(tables, "V", body, index=idx)
     c = tables.com
-    fig = Figure(figsize=(1.75 * n + 0.6, 4.3), layout="constrained")
-    fig.get_layout_engine().set(rect=(0, 0.1, 1, 0.9))
-    axes = np.atleast_1d(fig.subplots(1, n, sharey=True))
-    for k, (ax, i) in enumerate(zip(axes, idx)):
-        _draw_scene(ax, tables)
-        _stick(ax, pv, i, color=_C_V, lw=1.3, ls="--", alpha=0.8, zorder=3)
-        _stick(ax, pa, i, head=True, color=_C_A, lw=3.0, marker="o", ms=4, solid_capstyle="round", zorder=4)
-        ax.plot(c["comb_x"][i], c["comb_y"][i], "x", color=_C_B, ms=7, mew=1.5, zorder=6)
-        ax.plot(c["com_a_x"][i], c["com_a_y"][i], "o", color=_C_A, mfc="white", ms=6, mew=1.5, zorder=5)
-        ax.set_xlim(-0.45, 0.75)
-        ax.set_ylim(-0.05, 1.8)
-        ax.set_aspect("equal")
-        ax.set_title(f"t = {t[i]:.2f} s", fontsize=9)
-        ax.set_xticks([0.0, 0.5])
-        ax.tick_params(labelsize=7)
-        ax.set_xlabel("x (m)", fontsize=8)
-        if k == 0:
-            ax.set_ylabel("y (m)", fontsize=8)
-    axes[0].plot([], [], color=_C_A, lw=3, label="model-A")
-    axes[0].plot([], [], color=_C_V, lw=1.3, ls="--", label="model-V")
-    axes[0].plot([], [], "o", color=_C_A, mfc="white", label="COM-A")
-    axes[0].plot([], [], "x", color=_C_B, label="COMB")
-    axes[0].legend(fontsize=6.5, loc="upper left", frameon=False)
+    fig = Figure(figsize=(1.5 * n + 0.8, 3.7))
+    ax = fig.subplots(gridspec_kw=_grid(fig, left=0.6, right=0.1, top=0.45, bottom=0.75))
+    lo, hi = -0.5, POSTURE_SPACING * (n - 1) + 0.7
+    ax.add_patch(Rectangle((lo, -0.05), hi - lo, 0.05, color="0.88", zorder=0))
+    ax.axhline(0.0, color="0.4", lw=1.0)
+    for k, i in enumerate(idx):
+        dx = POSTURE_SPACING * k
+        _draw_scene(ax, tables, dx)
+        # Model-A thick and pale underneath, model-V thin on top: both show where they
+        # coincide. COM-A a large ring around COMB's small cross, for the same reason.
+        _stick(ax, pa, k, dx, head=True, color=_C_A, alpha=0.5, lw=4.0, marker="o", ms=4,
+               solid_capstyle="round", zorder=3)
+        _stick(ax, pv, k, dx, color=_C_V, lw=1.4, ls=(0, (3, 1.5)), zorder=4)
+        ax.plot(dx + c["com_a_x"][i], c["com_a_y"][i], "o", color=_C_A, mfc="none", ms=10,
+                mew=1.6, zorder=5)
+        ax.plot(dx + c["comb_x"][i], c["comb_y"][i], "x", color=_C_B, ms=5, mew=1.4, zorder=6)
+        ax.text(dx + 0.1, 1.78, f"t = {t[i]:.2f} s", ha="center", va="top", fontsize=9)
+    ax.set_xlim(lo, hi)
+    ax.set_ylim(-0.05, 1.8)
+    ax.set_aspect("equal")
+    ax.set_xticks(POSTURE_SPACING * np.arange(n))
+    ax.set_xticklabels(["0"] * n)
+    ax.tick_params(labelsize=7)
+    ax.set_xlabel(f"x (m), each figure's own (figures {POSTURE_SPACING:g} m apart)", fontsize=8)
+    ax.set_ylabel("y (m)", fontsize=8)
+    ax.plot([], [], color=_C_A, alpha=0.5, lw=4, label="model-A")
+    ax.plot([], [], color=_C_V, lw=1.4, ls=(0, (3, 1.5)), label="model-V")
+    ax.plot([], [], "o", color=_C_A, mfc="none", ms=8, mew=1.6, label="COM-A")
+    ax.plot([], [], "x", color=_C_B, ms=5, mew=1.4, label="COMB")
+    ax.legend(fontsize=6.5, loc="upper left", bbox_to_anchor=(0.0, 0.93), frameon=False)
     fig.suptitle("Intermediate postures of model-A during sit to stand (cf. thesis Figure 15)", fontsize=11)
     _caption(fig, "Stick figure: ankle–knee–hip–head of model-A (solid) and model-V (dashed) at "
              f"{n} evenly spaced times from movement onset to end of rise; grey: foot (toe at GTC, "
@@ -259,14 +316,14 @@ def forces_figure(tables: Tables) -> Figure:
     c = tables.com
     ev = _events(tables)
     summ = tables.summary
-    fig = Figure(figsize=(7.5, 9.2), layout="constrained")
-    fig.get_layout_engine().set(rect=(0, 0.065, 1, 0.935))
-    ax_s, ax_g, ax_p, ax_e = fig.subplots(4, 1, sharex=True)
+    fig = Figure(figsize=(7.5, 9.2))
+    ax_s, ax_g, ax_p, ax_e = fig.subplots(4, 1, sharex=True, gridspec_kw=_grid(
+        fig, left=0.8, right=0.12, top=0.62, bottom=1.2, hgap=0.36, nrows=4))
 
     seat_on = _summary_get(summ, "seat", "enabled", default=True)
     ax_s.plot(t, c["seat_fy"], color="#8c564b", lw=1.4)
     ax_s.set_ylabel("seat force (N)")
-    ax_s.set_title("(a) vertical seat force on model-A's hip" + ("" if seat_on else " (seat disabled)"),
+    _title(ax_s, "(a) vertical seat force on model-A's hip" + ("" if seat_on else " (seat disabled)"),
                    loc="left", fontsize=10)
     _mark_events(ax_s, ev, label=True)
 
@@ -278,7 +335,7 @@ def forces_figure(tables: Tables) -> Figure:
     ax_g.annotate(f"body weight {weight:.0f} N", (t[0], weight), xytext=(2, 2),
                   textcoords="offset points", fontsize=7, color="0.4")
     ax_g.set_ylabel("force (N)")
-    ax_g.set_title("(b) ground reaction force on the foot", loc="left", fontsize=10)
+    _title(ax_g, "(b) ground reaction force on the foot", loc="left", fontsize=10)
     ax_g.legend(fontsize=8, loc="center right")
     _mark_events(ax_g, ev)
 
@@ -298,7 +355,7 @@ def forces_figure(tables: Tables) -> Figure:
                           color="0.5", alpha=0.15, step="mid", label="foot unloaded (no CoP)")
     frac = np.mean(np.isfinite(outside)) * 100
     ax_p.set_ylabel("CoP x (m), posterior +")
-    ax_p.set_title(f"(c) centre of pressure vs the foot's extent (outside {frac:.0f} % of the time)",
+    _title(ax_p, f"(c) centre of pressure vs the foot's extent (outside {frac:.0f} % of the time)",
                    loc="left", fontsize=10)
     ax_p.legend(fontsize=7, loc="best")
     _mark_events(ax_p, ev)
@@ -311,39 +368,182 @@ def forces_figure(tables: Tables) -> Figure:
     ax_e.axhline(0.0, color="0.7", lw=0.6)
     ax_e.set_ylabel("COM-A − COMB (mm)")
     ax_e.set_xlabel("time (s)")
-    ax_e.set_title("(d) COM-A tracking error", loc="left", fontsize=10)
+    _title(ax_e, "(d) COM-A tracking error", loc="left", fontsize=10)
     ax_e.legend(fontsize=8, loc="best")
     _mark_events(ax_e, ev)
     for ax in (ax_s, ax_g, ax_p, ax_e):
         ax.grid(alpha=0.25)
     fig.suptitle("Seat, ground reaction and COM tracking", fontsize=11)
-    _caption(fig, "World x posterior, y up (DESIGN.md §1). The GRF and CoP come from the foot's "
+    _caption(fig, "World x posterior, y up (docs/MODEL.md, Conventions). The GRF and CoP come from the foot's "
              "balance (ankle force and torque, foot weight); the CoP is undefined while the foot's "
              "vertical load is under 1 N. The thesis welds the foot, so a CoP behind the heel "
              "(red) means that real feet would lift off there.")
     return fig
 
 
+@dataclass(frozen=True)
+class PlotOptions:
+    """What the figure builders may use besides the run's tables."""
+
+    dpi: int = 120
+    """PNG resolution, dots per inch (:data:`DPI_RANGE`)."""
+    n_postures: int = 8
+    """Stick figures in the posture strip (:data:`POSTURES_RANGE`)."""
+    body: Any = None
+    """:class:`~sts_pin.params.BodyParameters` to draw, or None for the run's own."""
+
+    def __post_init__(self):
+        for name, value, (lo, hi) in (("dpi", self.dpi, DPI_RANGE),
+                                      ("n_postures", self.n_postures, POSTURES_RANGE)):
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not lo <= value <= hi:
+                raise ParameterError(f"{name} = {value!r}: must be an integer in [{lo}, {hi}]")
+
+
+#: A figure builder: ``builder(tables, options)`` returns a Figure, or None to skip the figure
+#: (e.g. when the run lacks what it shows).
+Builder = Callable[[Tables, PlotOptions], "Figure | None"]
+
+#: Figure name (file name without extension) -> builder, in the order :func:`plot_all` writes.
+BUILDERS: dict[str, Builder] = {}
+
+
+def register(name: str, builder: Builder | None = None):
+    """Add a figure to :func:`plot_all` (usable as a decorator: ``@register("muscles")``)."""
+    def add(fn: Builder) -> Builder:
+        if not name or os.sep in name or name.startswith("."):
+            raise ValueError(f"figure name {name!r} is not a plain file name")
+        BUILDERS[name] = fn
+        return fn
+    return add(builder) if builder is not None else add
+
+
+for _j in JOINTS:
+    register(f"joint_{_j}", lambda tables, opts, j=_j: joint_figure(tables, j))
+register("com_paths", lambda tables, opts: com_figure(tables))
+register("postures", lambda tables, opts: postures_figure(tables, opts.n_postures, opts.body))
+register("forces", lambda tables, opts: forces_figure(tables))
+
+#: Names of the built-in figures (without extension); :data:`BUILDERS` may hold more.
+FIGURES = tuple(BUILDERS)
+
+#: Suffixes of the files :func:`plot_all` writes; an existing target folder holding anything
+#: else is refused rather than replaced.
+SUFFIXES = (".png", ".svg")
+
+
+class OutputError(ValueError):
+    """An output path that cannot be written (one line, naming the path)."""
+
+
+def _existing_ancestor(path: Path) -> Path:
+    p = path
+    while not p.exists() and p != p.parent:
+        p = p.parent
+    return p
+
+
+def check_output_dir(out: Path, protect: tuple[Path, ...] = ()) -> None:
+    """Refuse a figure folder that cannot be made or replaced, before anything is drawn.
+
+    ``out`` may not exist yet; an existing ``out`` must be a folder holding figures only
+    (``*.png``, ``*.svg``), since it is replaced as a whole; it may not be or contain any of
+    ``protect`` (the run's own folder).
+    """
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise OutputError(f"{out} is an existing file, not a folder")
+    anc = _existing_ancestor(out.parent if not out.exists() else out)
+    if not anc.is_dir():
+        raise OutputError(f"{out} lies under {anc}, which is a file")
+    resolved = out.resolve()
+    for p in protect:
+        p = Path(p).resolve()
+        if resolved == p or resolved in p.parents:
+            raise OutputError(f"{out} is or contains the run folder {p}; figures would replace it")
+    if out.is_dir():
+        other = sorted(c.name for c in out.iterdir() if c.suffix not in SUFFIXES or not c.is_file())
+        if other:
+            raise OutputError(f"{out} exists and holds more than figures ({', '.join(other[:3])}"
+                              f"{', …' if len(other) > 3 else ''}); it would be replaced as a whole")
+    writable = out.parent if out.parent.exists() else anc
+    if not os.access(writable, os.W_OK | os.X_OK):
+        raise OutputError(f"{out}: cannot write in {writable} (permission denied)")
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def _make_dirs(path: Path) -> list[Path]:
+    """``mkdir -p`` that returns the folders it created (outermost first), to undo on failure."""
+    missing = []
+    p = path
+    while not p.exists():
+        missing.append(p)
+        p = p.parent
+    for d in reversed(missing):
+        d.mkdir()
+    return list(reversed(missing))
+
+
+@contextlib.contextmanager
+def replaced_dir(out: Path):
+    """Yield a fresh temporary folder beside ``out``; on success it replaces ``out`` as a
+    whole (mode as ``mkdir`` gives under the umask), on any failure it and every folder made
+    for it are removed and an existing ``out`` is left untouched."""
+    out = Path(out)
+    made = _make_dirs(out.parent)
+    tmp = None
+    try:
+        tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".tmp", dir=out.parent))
+        os.chmod(tmp, 0o777 & ~_umask())  # mkdtemp makes 0700
+        yield tmp
+        if out.exists():
+            old = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".old", dir=out.parent))
+            os.replace(out, old / out.name)
+            os.replace(tmp, out)
+            shutil.rmtree(old, ignore_errors=True)
+        else:
+            os.replace(tmp, out)
+        tmp = None
+    except BaseException:
+        if tmp is not None:
+            shutil.rmtree(tmp, ignore_errors=True)
+        for d in reversed(made):
+            with contextlib.suppress(OSError):
+                d.rmdir()
+        raise
+
+
 def plot_all(source: Any, out_dir: str | PathLike | None = None, *, dpi: int = 120,
              body=None, n_postures: int = 8) -> list[Path]:
-    """Write every figure of :data:`FIGURES` as PNG and SVG; return the paths written.
+    """Write every figure of :data:`BUILDERS` as PNG and SVG; return the paths written.
 
     ``source`` is a :class:`Tables`, a Result (anything with ``.tables()``) or an output folder;
-    ``out_dir`` defaults to ``<folder>/figures`` when ``source`` is a folder.
+    ``out_dir`` defaults to ``<folder>/figures`` when ``source`` is a folder. The figures are
+    drawn into a temporary folder beside ``out_dir`` that replaces it, as a whole, only when
+    all were written (:func:`check_output_dir` says what is refused). Raises
+    :class:`~sts_pin.params.ParameterError` for a bad ``dpi`` or ``n_postures`` and
+    :class:`OutputError` for an output folder that cannot be written.
     """
-    if out_dir is None:
-        if isinstance(source, (str, PathLike)):
+    opts = PlotOptions(dpi=dpi, n_postures=n_postures, body=body)
+    protect: tuple[Path, ...] = ()
+    if isinstance(source, (str, PathLike)):
+        protect = (Path(source),)
+        if out_dir is None:
             out_dir = Path(source) / "figures"
-        else:
-            raise ValueError("out_dir is required unless source is an output folder")
-    tables = _as_tables(source)
+    elif out_dir is None:
+        raise ValueError("out_dir is required unless source is an output folder")
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    builders = {f"joint_{j}": (lambda j=j: joint_figure(tables, j)) for j in JOINTS}
-    builders["com_paths"] = lambda: com_figure(tables)
-    builders["postures"] = lambda: postures_figure(tables, n_postures, body)
-    builders["forces"] = lambda: forces_figure(tables)
-    paths: list[Path] = []
-    for name in FIGURES:
-        paths += _save(builders[name](), out, name, dpi)
-    return paths
+    check_output_dir(out, protect)
+    tables = _as_tables(source)
+    names: list[str] = []
+    with replaced_dir(out) as tmp:
+        for name, build in BUILDERS.items():
+            fig = build(tables, opts)
+            if fig is not None:
+                _save(fig, tmp, name, opts.dpi)
+                names.append(name)
+    return [out / f"{n}{ext}" for n in names for ext in SUFFIXES]
