@@ -14,19 +14,24 @@ import sts_pin
 from sts_pin.params import TrajectoryParameters
 from sts_pin.trajectory import QuinticTrajectory
 
-if __name__ == "__main__":
+def main() -> None:
     slow = QuinticTrajectory(TrajectoryParameters(start_time=0.8, duration=2.8))
     t = np.linspace(0.0, 4.0, 201)
     xy = slow.sample(t)[:, :2]
-    path = Path(tempfile.mkdtemp()) / "comb.csv"
-    np.savetxt(path, np.column_stack([t, xy]), delimiter=",", header="time,x,y", comments="")
-
-    result = sts_pin.simulate(sts_pin.SimulationConfig(trajectory_csv=str(path)))
+    with tempfile.TemporaryDirectory(prefix="sts-pin-example-") as tmp:  # removed on exit
+        path = Path(tmp) / "comb.csv"
+        np.savetxt(path, np.column_stack([t, xy]), delimiter=",", header="time,x,y", comments="")
+        result = sts_pin.simulate(sts_pin.SimulationConfig(trajectory_csv=str(path)))
     ev = result.summary["events"]
-    print(f"{path}: onset {ev['onset']:.2f} s, seat-off {ev['seat_off']} s, end of rise {ev['end_of_rise']} s")
+    print(f"custom COMB: onset {ev['onset']:.2f} s, seat-off {ev['seat_off']} s, "
+          f"end of rise {ev['end_of_rise']} s")
 
     too_far = sts_pin.SimulationConfig(trajectory=TrajectoryParameters(end=(0.6, 1.3)))
     try:
         sts_pin.simulate(too_far)
     except sts_pin.ParameterError as exc:
         print(f"refused: {exc}")
+
+
+if __name__ == "__main__":
+    main()

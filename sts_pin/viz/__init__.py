@@ -16,13 +16,90 @@ flexed, hip positive = trunk flexed forward).
 from __future__ import annotations
 
 from os import PathLike
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from ..tables import Tables
 
-__all__ = ["animate", "plot_all", "joint_positions", "link_lengths", "body_parameters"]
+__all__ = ["animate", "plot_all", "load_run", "RunFolderError", "joint_positions", "link_lengths",
+           "body_parameters"]
+
+
+#: Allowed values of the options (checked by the CLI and the functions alike).
+DPI_RANGE = (20, 1200)
+"""PNG resolutions, dots per inch."""
+POSTURES_RANGE = (1, 20)
+"""Stick figures in the posture strip."""
+SPEED_RANGE = (0.05, 20.0)
+"""Playback speed factors of the animation."""
+REPETITIONS_RANGE = (1, 1000)
+"""Times the animation plays."""
+
+
+class RunFolderError(ValueError):
+    """An output folder that cannot be read as a run (one line, naming the file)."""
+
+
+def _one_line(exc: BaseException) -> str:
+    text = str(exc) if str(exc) else type(exc).__name__
+    return " ".join(text.split())
+
+
+def load_run(directory: str | PathLike) -> Tables:
+    """The :class:`Tables` of an output folder, checked: every CSV parses, the three tables
+    have the same time column (at least two samples, strictly increasing) and
+    ``summary.json`` is a JSON object. Raises :class:`RunFolderError` naming the bad file."""
+    import json
+    import warnings
+
+    from ..tables import FILES, read_csv
+
+    directory = Path(directory)
+    if not directory.is_dir():
+        what = "is a file" if directory.exists() else "does not exist"
+        raise RunFolderError(f"{directory} {what}: not an sts-pin output folder")
+    summary_path = directory / "summary.json"
+    if not summary_path.is_file():
+        raise RunFolderError(f"{directory}: not an sts-pin output folder (no summary.json)")
+    try:
+        summary = json.loads(summary_path.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as exc:  # JSONDecodeError and UnicodeDecodeError are ValueErrors
+        raise RunFolderError(f"{summary_path}: cannot be read ({_one_line(exc)})") from None
+    if not isinstance(summary, dict):
+        raise RunFolderError(f"{summary_path}: expected a JSON object, found {type(summary).__name__}")
+    parts: dict[str, dict[str, np.ndarray]] = {}
+    for key, (name, cols) in FILES.items():
+        path = directory / name
+        try:
+            with warnings.catch_warnings():  # numpy warns on an empty file; we raise below
+                warnings.simplefilter("ignore")
+                parts[key] = read_csv(path, cols)
+        except FileNotFoundError:
+            raise RunFolderError(f"{path}: missing (a run folder has {', '.join(n for n, _ in FILES.values())})") from None
+        except IndexError:  # numpy's reading of a header-only file
+            raise RunFolderError(f"{path}: no data rows (truncated?)") from None
+        except (OSError, ValueError) as exc:
+            reason = _one_line(exc).replace(f"{path}: ", "").split("; use `usecols`")[0]
+            raise RunFolderError(f"{path}: cannot be read, truncated or corrupt? ({reason})") from None
+    rows = {FILES[k][0]: len(v["time"]) for k, v in parts.items()}
+    if len(set(rows.values())) > 1:
+        listed = ", ".join(f"{n} {r}" for n, r in rows.items())
+        raise RunFolderError(f"{directory}: the tables differ in length ({listed} rows): a file is truncated")
+    n = next(iter(rows.values()))
+    time = parts["angles"]["time"]
+    if n < 2:
+        raise RunFolderError(f"{directory / FILES['angles'][0]}: {n} data rows; a run has at least 2 (truncated?)")
+    bad = np.flatnonzero(~(np.diff(time) > 0))
+    if not np.all(np.isfinite(time)) or bad.size:
+        row = int(bad[0]) + 2 if bad.size else int(np.flatnonzero(~np.isfinite(time))[0]) + 1
+        raise RunFolderError(f"{directory / FILES['angles'][0]}: time is not increasing at data row {row} (corrupt?)")
+    for key in ("torques", "com"):
+        if not np.array_equal(parts[key]["time"], time):
+            raise RunFolderError(f"{directory / FILES[key][0]}: its time column differs from "
+                                 f"{FILES['angles'][0]}'s (files from different runs?)")
+    return Tables(summary=summary, **parts)
 
 
 def _as_tables(source: Any) -> Tables:
@@ -36,8 +113,7 @@ def _as_tables(source: Any) -> Tables:
                             "expected sts_pin.tables.Tables")
         return tables
     if isinstance(source, (str, PathLike)):
-        from ..tables import load_tables
-        return load_tables(source)
+        return load_run(source)
     raise TypeError(f"expected Tables, a Result (with .tables()) or an output folder, "
                     f"got {type(source).__name__}")
 

@@ -26,8 +26,10 @@ the scene to put the body's middle (:data:`CAMERA_TARGET`) there, and ``/Grid`` 
 the ground.
 
 Recording: neither library records ``display()`` into a meshcat Animation, so the visualizers'
-viewer is pointed at each ``Animation.at_frame(root, i)`` in turn; one animation frame per output
-sample, played at the run's own rate. meshcat 0.3.2's ``Visualizer.close()`` is broken
+viewer is pointed at each ``Animation.at_frame(root, i)`` in turn. The frames are output samples
+picked by :func:`frame_indices`: at most :data:`MAX_FPS` per second of playback and
+:data:`MAX_FRAMES` in all (a 1000 s run would otherwise write 196 MB of HTML); three.js
+interpolates between them. A frame's key time is its sample's time divided by ``speed``. meshcat 0.3.2's ``Visualizer.close()`` is broken
 (``ViewerWindow`` has no ``close``): :meth:`Viewer.close` closes the ZMQ socket and terminates the
 server process itself.
 """
@@ -45,8 +47,10 @@ from typing import Any
 
 import numpy as np
 
-from . import _as_tables, _summary_get, body_parameters
+from . import REPETITIONS_RANGE, SPEED_RANGE, _as_tables, _summary_get, body_parameters
+from ..params import ParameterError
 from ..tables import JOINTS, Tables
+from .outputs import check_output_file, write_text_atomic
 
 ROOT = "sts"
 #: Scene paths (below ``/meshcat``) of every animated or static element.
@@ -63,6 +67,10 @@ ARROW_Z = 0.12
 GHOST_OPACITY = 0.3
 GHOST_INFLATE = 0.004
 """Model-V's boxes are this much larger on every face than model-A's, m (drawing only)."""
+MAX_FPS = 30
+"""At most this many animation frames per second of playback."""
+MAX_FRAMES = 1800
+"""At most this many animation frames in all (about 2 kB of HTML each)."""
 #: Camera: target in world (x, y), m; distance from it along world +z and elevation above it, m.
 CAMERA_TARGET = (0.2, 0.8)
 CAMERA_DISTANCE = 1.5
@@ -102,6 +110,26 @@ def _set_property(node, key: str, value, jstype: str) -> None:
         node.set_property(key, jstype, value)
     else:
         node.set_property(key, value)
+
+
+def frame_indices(t: np.ndarray, speed: float = 1.0, max_fps: float = MAX_FPS,
+                  max_frames: int = MAX_FRAMES) -> np.ndarray:
+    """Indices of the output samples shown as animation frames: evenly spread over the run
+    (first and last included), at most ``max_fps`` per second of playback at ``speed`` and at
+    most ``max_frames``; every sample when the output grid is coarser than that."""
+    t = np.asarray(t, dtype=float)
+    n = len(t)
+    if n <= 2:
+        return np.arange(n)
+    playback = (t[-1] - t[0]) / speed
+    k = int(min(n, max_frames, math.floor(playback * max_fps + 1e-9) + 1))
+    if k >= n:
+        return np.arange(n)
+    targets = np.linspace(t[0], t[-1], max(k, 2))
+    right = np.clip(np.searchsorted(t, targets), 1, n - 1)
+    left = right - 1
+    idx = np.where(np.abs(t[left] - targets) <= np.abs(t[right] - targets), left, right)
+    return np.unique(idx)
 
 
 def _progress(iterable, total: int, progress: bool | None, desc: str):
@@ -237,22 +265,24 @@ class Viewer:
         self.viz_v.viewer = self.root
 
     def record(self, *, speed: float = 1.0, progress: bool | None = None):
-        """A meshcat Animation with one frame per output sample, timed as the run (× ``speed``)."""
+        """A meshcat Animation of the samples :func:`frame_indices` picks, sample ``i`` at
+        playback time ``(t[i] − t[0]) / speed``."""
         from meshcat.animation import Animation
 
+        _check_speed(speed)
         t = np.asarray(self.tables.time, dtype=float)
-        dt = round(float(np.median(np.diff(t))), 9) if len(t) > 1 else 1.0
-        fps = speed / dt
-        anim = Animation(default_framerate=fps)
+        frames = frame_indices(t, speed)
+        anim = Animation(default_framerate=MAX_FPS)
         try:
-            for i in _progress(range(self.n_frames), self.n_frames, progress, "recording"):
-                self._draw(anim.at_frame(self.root, (t[i] - t[0]) * fps), i)
+            for i in _progress(frames, len(frames), progress, "recording"):
+                self._draw(anim.at_frame(self.root, (t[i] - t[0]) / speed * MAX_FPS), int(i))
         finally:
             self._restore()
         return anim
 
     def play(self, *, speed: float = 1.0, repetitions: int = 1, progress: bool | None = None):
         """Record the motion and send it to the browser(s), which play it (with controls)."""
+        _check_repetitions(repetitions)
         anim = self.record(speed=speed, progress=progress)
         self.vis.set_animation(anim, play=True, repetitions=repetitions)
         return anim
@@ -267,10 +297,9 @@ class Viewer:
         return self.vis.static_html()
 
     def save_html(self, path: str | PathLike) -> Path:
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(self.static_html(), encoding="utf-8")
-        return path
+        """Write :meth:`static_html` to ``path`` (through a temporary file beside it)."""
+        check_output_file(path)
+        return write_text_atomic(path, self.static_html())
 
     def close(self) -> None:
         """Close the connection and stop the server this viewer started (idempotent)."""
@@ -306,6 +335,27 @@ class Viewer:
             self.close()
 
 
+def _check_speed(speed: float) -> None:
+    lo, hi = SPEED_RANGE
+    if isinstance(speed, bool) or not isinstance(speed, (int, float)) or not lo <= speed <= hi:
+        raise ParameterError(f"speed = {speed!r}: must be a number in [{lo:g}, {hi:g}]")
+
+
+def _check_repetitions(repetitions: int) -> None:
+    lo, hi = REPETITIONS_RANGE
+    if (isinstance(repetitions, bool) or not isinstance(repetitions, (int, np.integer))
+            or not lo <= repetitions <= hi):
+        raise ParameterError(f"repetitions = {repetitions!r}: must be an integer in [{lo}, {hi}]")
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM or SIGHUP while serving (a KeyboardInterrupt, so cleanup runs as for Ctrl-C)."""
+
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = signum
+
+
 @contextlib.contextmanager
 def _terminate_raises_keyboard_interrupt():
     """While waiting, treat SIGTERM (and SIGHUP) like Ctrl-C, so that the server is shut down
@@ -319,7 +369,7 @@ def _terminate_raises_keyboard_interrupt():
         return
 
     def handler(signum, frame):
-        raise KeyboardInterrupt
+        raise Terminated(signum)
 
     saved = {}
     for name in ("SIGTERM", "SIGHUP"):
@@ -341,8 +391,16 @@ def animate(source: Any, html: str | PathLike | None = None, *, open_browser: bo
     With ``html``: record the whole motion, write a self-contained static HTML file that plays
     offline, stop the server and return the file's path. Otherwise start a server, send the
     animation (it plays in any browser opened at ``viewer.url``) and return the :class:`Viewer`;
-    with ``wait=True`` block until Ctrl-C, then close it and return None.
+    with ``wait=True`` block until the server exits (then return None) or Ctrl-C, SIGTERM or
+    SIGHUP (then close it and re-raise the KeyboardInterrupt, :class:`Terminated` for a signal).
+    ``speed`` and ``repetitions`` outside :data:`SPEED_RANGE`, :data:`REPETITIONS_RANGE` raise
+    :class:`~sts_pin.params.ParameterError`; an ``html`` path that cannot be written raises
+    :class:`~sts_pin.viz.outputs.OutputError`, both before anything is recorded.
     """
+    _check_speed(speed)
+    _check_repetitions(repetitions)
+    if html is not None:
+        check_output_file(html)
     viewer = Viewer(source, body=body, zmq_url=zmq_url, grf_scale=grf_scale)
     if html is not None:
         with viewer:
@@ -360,10 +418,6 @@ def animate(source: Any, html: str | PathLike | None = None, *, open_browser: bo
             while proc is None or proc.poll() is None:
                 time.sleep(0.5)
         print("meshcat server exited", file=sys.stderr)
-    except KeyboardInterrupt:
-        viewer.close()
-        if not wait:
-            raise
     except BaseException:
         viewer.close()
         raise

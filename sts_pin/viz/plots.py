@@ -26,10 +26,7 @@ the posture strip is one axes, and SVG text is kept as text (``svg.fonttype = "n
 """
 from __future__ import annotations
 
-import contextlib
 import os
-import shutil
-import tempfile
 import textwrap
 from dataclasses import dataclass
 from os import PathLike
@@ -40,13 +37,12 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Polygon, Rectangle
 
-from . import _as_tables, _summary_get, body_parameters, joint_positions, model_v_limits
+from . import (DPI_RANGE, POSTURES_RANGE, _as_tables, _summary_get, body_parameters,
+               joint_positions, model_v_limits)
+from .outputs import OutputError, check_output_dir, replaced_dir
 from ..params import ParameterError
 from ..tables import JOINTS, Tables
 
-#: Allowed PNG resolutions (dots per inch) and stick-figure counts of the posture strip.
-DPI_RANGE = (20, 1200)
-POSTURES_RANGE = (1, 20)
 
 _C_V = "#1f77b4"   # model-V / COM-V
 _C_A = "#d62728"   # model-A / COM-A
@@ -431,92 +427,6 @@ FIGURES = tuple(BUILDERS)
 SUFFIXES = (".png", ".svg")
 
 
-class OutputError(ValueError):
-    """An output path that cannot be written (one line, naming the path)."""
-
-
-def _existing_ancestor(path: Path) -> Path:
-    p = path
-    while not p.exists() and p != p.parent:
-        p = p.parent
-    return p
-
-
-def check_output_dir(out: Path, protect: tuple[Path, ...] = ()) -> None:
-    """Refuse a figure folder that cannot be made or replaced, before anything is drawn.
-
-    ``out`` may not exist yet; an existing ``out`` must be a folder holding figures only
-    (``*.png``, ``*.svg``), since it is replaced as a whole; it may not be or contain any of
-    ``protect`` (the run's own folder).
-    """
-    out = Path(out)
-    if out.exists() and not out.is_dir():
-        raise OutputError(f"{out} is an existing file, not a folder")
-    anc = _existing_ancestor(out.parent if not out.exists() else out)
-    if not anc.is_dir():
-        raise OutputError(f"{out} lies under {anc}, which is a file")
-    resolved = out.resolve()
-    for p in protect:
-        p = Path(p).resolve()
-        if resolved == p or resolved in p.parents:
-            raise OutputError(f"{out} is or contains the run folder {p}; figures would replace it")
-    if out.is_dir():
-        other = sorted(c.name for c in out.iterdir() if c.suffix not in SUFFIXES or not c.is_file())
-        if other:
-            raise OutputError(f"{out} exists and holds more than figures ({', '.join(other[:3])}"
-                              f"{', …' if len(other) > 3 else ''}); it would be replaced as a whole")
-    writable = out.parent if out.parent.exists() else anc
-    if not os.access(writable, os.W_OK | os.X_OK):
-        raise OutputError(f"{out}: cannot write in {writable} (permission denied)")
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
-
-
-def _make_dirs(path: Path) -> list[Path]:
-    """``mkdir -p`` that returns the folders it created (outermost first), to undo on failure."""
-    missing = []
-    p = path
-    while not p.exists():
-        missing.append(p)
-        p = p.parent
-    for d in reversed(missing):
-        d.mkdir()
-    return list(reversed(missing))
-
-
-@contextlib.contextmanager
-def replaced_dir(out: Path):
-    """Yield a fresh temporary folder beside ``out``; on success it replaces ``out`` as a
-    whole (mode as ``mkdir`` gives under the umask), on any failure it and every folder made
-    for it are removed and an existing ``out`` is left untouched."""
-    out = Path(out)
-    made = _make_dirs(out.parent)
-    tmp = None
-    try:
-        tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".tmp", dir=out.parent))
-        os.chmod(tmp, 0o777 & ~_umask())  # mkdtemp makes 0700
-        yield tmp
-        if out.exists():
-            old = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".old", dir=out.parent))
-            os.replace(out, old / out.name)
-            os.replace(tmp, out)
-            shutil.rmtree(old, ignore_errors=True)
-        else:
-            os.replace(tmp, out)
-        tmp = None
-    except BaseException:
-        if tmp is not None:
-            shutil.rmtree(tmp, ignore_errors=True)
-        for d in reversed(made):
-            with contextlib.suppress(OSError):
-                d.rmdir()
-        raise
-
-
 def plot_all(source: Any, out_dir: str | PathLike | None = None, *, dpi: int = 120,
              body=None, n_postures: int = 8) -> list[Path]:
     """Write every figure of :data:`BUILDERS` as PNG and SVG; return the paths written.
@@ -537,7 +447,7 @@ def plot_all(source: Any, out_dir: str | PathLike | None = None, *, dpi: int = 1
     elif out_dir is None:
         raise ValueError("out_dir is required unless source is an output folder")
     out = Path(out_dir)
-    check_output_dir(out, protect)
+    check_output_dir(out, SUFFIXES, protect)
     tables = _as_tables(source)
     names: list[str] = []
     with replaced_dir(out) as tmp:

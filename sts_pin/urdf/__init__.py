@@ -4,14 +4,16 @@ The foot is the fixed root (its frame at the ground coupling point GTC, axes ali
 world); ``ankle``, ``knee`` and ``hip`` are ``revolute`` about z with model-A's Table 5 limits.
 URDF zero is the thesis's zero, so q equals the thesis joint angles (standing: ankle π/2).
 ``urdf/sts_pin.urdf`` is this module's output for the default parameters
-(regenerate: ``python -m sts_pin.urdf > urdf/sts_pin.urdf``).
+(regenerate: ``python -m sts_pin.urdf > urdf/sts_pin.urdf``, which runs ``__main__.py``: a
+package, so that runpy does not execute this module a second time after ``import sts_pin``
+imported it, with a RuntimeWarning).
 """
 from __future__ import annotations
 
 import math
 from importlib import resources
 
-from .params import TABLE5_MODEL_A, BodyParameters, JointLimits
+from ..params import TABLE5_MODEL_A, BodyParameters, JointLimits
 
 #: Visual cross-section of each link (depth, width), m. Drawing only.
 _SECTION = {"foot": (0.06, 0.09), "shank": (0.09, 0.09), "thigh": (0.13, 0.13), "hat": (0.24, 0.32)}
@@ -73,7 +75,3 @@ def urdf_xml(body: BodyParameters | None = None, limits: JointLimits = TABLE5_MO
 def packaged_urdf() -> str:
     """The URDF shipped with the package (identical to ``urdf/sts_pin.urdf``)."""
     return resources.files("sts_pin").joinpath("data/sts_pin.urdf").read_text()
-
-
-if __name__ == "__main__":
-    print(urdf_xml(), end="")
