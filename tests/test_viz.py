@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import argparse
-import base64
 import re
 import subprocess
 import sys
@@ -10,7 +9,7 @@ import sys
 import numpy as np
 import pytest
 
-from viz_fixture import make_tables, write_tables
+from viz_fixture import html_commands, make_tables, write_tables
 
 N_SHORT = 61  # samples of the short motion used for the HTML export
 
@@ -51,13 +50,6 @@ def _parser():
 def _run_cli(argv):
     args = _parser().parse_args(argv)
     return args.func(args)
-
-
-def html_commands(html: str) -> list[dict]:
-    """The meshcat commands embedded in a static HTML file (base64 msgpack blobs)."""
-    import umsgpack
-    blobs = re.findall(r'fetch\("data:application/octet-binary;base64,([A-Za-z0-9+/=]*)"\)', html)
-    return [umsgpack.unpackb(base64.b64decode(b)) for b in blobs]
 
 
 # -- import cost ------------------------------------------------------------------------------
@@ -150,7 +142,9 @@ def test_cli_rejects_a_folder_that_is_not_an_output_folder(tmp_path, capsys, com
 
 # -- meshcat ----------------------------------------------------------------------------------
 
-def test_static_html_has_one_frame_per_sample_and_the_scene(html_path, short_tables):
+def test_static_html_frames_are_sampled_samples_at_their_times(html_path, short_tables):
+    from sts_pin.viz.meshcat_viz import MAX_FPS, frame_indices
+
     commands = html_commands(html_path.read_text())
     anims = [c for c in commands if c["type"] == "set_animation"]
     assert len(anims) == 1
@@ -161,20 +155,23 @@ def test_static_html_has_one_frame_per_sample_and_the_scene(html_path, short_tab
                 | {"/meshcat/sts/grf", "/meshcat/sts/grf/shaft", "/meshcat/sts/grf/head"})
     assert animated <= set(clips)
     t = short_tables.time
+    idx = frame_indices(t)
+    # 1.2 s sampled at 50 Hz, shown at <= 30 frames/s: 37 frames, first and last sample kept
+    assert len(idx) == 37 and idx[0] == 0 and idx[-1] == N_SHORT - 1
     for path, clip in clips.items():
-        assert clip["fps"] == pytest.approx(50.0)
+        assert clip["fps"] == pytest.approx(MAX_FPS)
         for track in clip["tracks"]:
-            assert len(track["keys"]) == N_SHORT, (path, track["name"])
+            assert len(track["keys"]) == len(idx), (path, track["name"])
             times = np.array([k["time"] for k in track["keys"]]) / clip["fps"]
-            np.testing.assert_allclose(times, t - t[0], atol=1e-9)
+            np.testing.assert_allclose(times, t[idx] - t[0], atol=1e-9)
     # the shaft's length is animated through its scale; hidden while the CoP is undefined
     scale = next(tr for tr in clips["/meshcat/sts/grf/shaft"]["tracks"] if tr["name"] == ".scale")
     visible = next(tr for tr in clips["/meshcat/sts/grf"]["tracks"] if tr["name"] == ".visible")
     c = short_tables.com
-    shown = np.isfinite(c["cop_x"])
+    shown = np.isfinite(c["cop_x"][idx])
     assert [k["value"] for k in visible["keys"]] == list(shown)
     lengths = np.array([k["value"][1] for k in scale["keys"]])
-    force = np.hypot(c["grf_x"], c["grf_y"])
+    force = np.hypot(c["grf_x"][idx], c["grf_y"][idx])
     np.testing.assert_allclose(lengths[shown], 1e-3 * force[shown], rtol=1e-6)
     assert not shown.all()
 
@@ -220,7 +217,7 @@ def test_animate_cli_html(out_dir, tmp_path, capsys):
     path = tmp_path / "cli.html"
     assert _run_cli(["animate", str(out_dir), "--html", str(path), "--no-progress"]) == 0
     anims = [c for c in html_commands(path.read_text()) if c["type"] == "set_animation"]
-    n = len(make_tables().time)
+    n = 4 * 30 + 1  # 4 s shown at 30 frames per second
     assert all(len(tr["keys"]) == n for a in anims[0]["animations"] for tr in a["clip"]["tracks"])
     assert str(path) in capsys.readouterr().out
 
@@ -245,8 +242,8 @@ def test_progress_bar_is_disabled_when_not_a_terminal():
     assert not _progress(range(3), 3, True, "x").disable
 
 
-@pytest.mark.parametrize("sig", ["SIGINT", "SIGTERM"])
-def test_animate_cli_serves_until_interrupted_then_stops_the_server(out_dir, sig):
+@pytest.mark.parametrize("sig, status", [("SIGINT", 130), ("SIGTERM", 143)])
+def test_animate_cli_serves_until_interrupted_then_stops_the_server(out_dir, sig, status):
     import signal
     import urllib.error
     import urllib.request
@@ -261,7 +258,10 @@ def test_animate_cli_serves_until_interrupted_then_stops_the_server(out_dir, sig
         with urllib.request.urlopen(url, timeout=10) as page:
             assert page.status == 200
         proc.send_signal(getattr(signal, sig))
-        assert proc.wait(timeout=20) == 0
+        assert proc.wait(timeout=20) == status
+        err = proc.stderr.read().strip().splitlines()
+        assert len(err) == 1 and "Traceback" not in err[0], err
+        assert ("Ctrl-C" if sig == "SIGINT" else sig) in err[0]
     finally:
         if proc.poll() is None:
             proc.kill()

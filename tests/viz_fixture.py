@@ -106,9 +106,19 @@ def write_tables(directory: Path, tables: Tables) -> Path:
     return directory
 
 
+def html_commands(html: str) -> list[dict]:
+    """The meshcat commands embedded in a static HTML file (base64 msgpack blobs)."""
+    import base64
+    import re
+
+    import umsgpack
+    blobs = re.findall(r'fetch\("data:application/octet-binary;base64,([A-Za-z0-9+/=]*)"\)', html)
+    return [umsgpack.unpackb(base64.b64decode(b)) for b in blobs]
+
+
 def write_fixture(directory: Path, **kwargs) -> Path:
     return write_tables(directory, make_tables(**kwargs))
 
 
-__all__ = ["make_tables", "write_tables", "write_fixture", "ANGLE_COLUMNS", "TORQUE_COLUMNS",
+__all__ = ["make_tables", "write_tables", "write_fixture", "html_commands", "ANGLE_COLUMNS", "TORQUE_COLUMNS",
            "COM_COLUMNS"]

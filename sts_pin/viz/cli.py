@@ -56,7 +56,7 @@ def _load(directory: str):
         raise _Refused(str(exc)) from None
 
 
-def _run(prog: str, body) -> int:
+def _run(prog: str, body, interrupted: str = "interrupted (Ctrl-C); nothing written") -> int:
     """Run ``body()``, turning refusals, bad output paths and Ctrl-C into one line."""
     from ..params import ParameterError
     from .outputs import OutputError
@@ -68,10 +68,11 @@ def _run(prog: str, body) -> int:
     except KeyboardInterrupt as exc:
         signum = getattr(exc, "signum", None)
         if signum is None:
-            print(f"{prog}: interrupted (Ctrl-C); nothing written", file=sys.stderr)
+            print(f"{prog}: {interrupted}", file=sys.stderr)
             return 130
         import signal
-        print(f"{prog}: stopped by {signal.Signals(signum).name}", file=sys.stderr)
+        print(f"{prog}: stopped by {signal.Signals(signum).name}; the meshcat server is shut down",
+              file=sys.stderr)
         return 128 + signum
     except OSError as exc:  # e.g. the disk filled up while writing
         _error(prog, f"{getattr(exc, 'filename', None) or ''}: {exc.strerror or exc}")
@@ -127,7 +128,9 @@ def _animate(args: argparse.Namespace) -> int:
                 raise
             raise _Refused(f"{args.dir}: cannot animate ({type(exc).__name__}: {exc})") from None
         return 0
-    return _run("sts-pin animate", body)
+    stop = ("interrupted (Ctrl-C); nothing written" if args.html
+            else "stopped (Ctrl-C); the meshcat server is shut down")
+    return _run("sts-pin animate", body, stop)
 
 
 def register(subparsers) -> None:
