@@ -9,20 +9,97 @@ function that needs them is called.
 
 Both take a :class:`~sts_pin.tables.Tables`, an object with a ``.tables()`` method (a
 :class:`~sts_pin.results.Result`), or the path of an output folder of ``sts-pin simulate``.
-Conventions (DESIGN.md §1): world x posterior, y up, the person faces −x; joint angles in the
+Conventions (docs/MODEL.md, Conventions): world x posterior, y up, the person faces −x; joint angles in the
 thesis's relative D-H convention (ankle 90° = shank vertical, knee 0° straight and negative when
 flexed, hip positive = trunk flexed forward).
 """
 from __future__ import annotations
 
 from os import PathLike
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from ..tables import Tables
 
-__all__ = ["animate", "plot_all", "joint_positions", "link_lengths", "body_parameters"]
+__all__ = ["animate", "plot_all", "load_run", "RunFolderError", "joint_positions", "link_lengths",
+           "body_parameters"]
+
+
+#: Allowed values of the options (checked by the CLI and the functions alike).
+DPI_RANGE = (20, 1200)
+"""PNG resolutions, dots per inch."""
+POSTURES_RANGE = (1, 20)
+"""Stick figures in the posture strip."""
+SPEED_RANGE = (0.05, 20.0)
+"""Playback speed factors of the animation."""
+REPETITIONS_RANGE = (1, 1000)
+"""Times the animation plays."""
+
+
+class RunFolderError(ValueError):
+    """An output folder that cannot be read as a run (one line, naming the file)."""
+
+
+def _one_line(exc: BaseException) -> str:
+    text = str(exc) if str(exc) else type(exc).__name__
+    return " ".join(text.split())
+
+
+def load_run(directory: str | PathLike) -> Tables:
+    """The :class:`Tables` of an output folder, checked: every CSV parses, the three tables
+    have the same time column (at least two samples, strictly increasing) and
+    ``summary.json`` is a JSON object. Raises :class:`RunFolderError` naming the bad file."""
+    import json
+    import warnings
+
+    from ..tables import FILES, read_csv
+
+    directory = Path(directory)
+    if not directory.is_dir():
+        what = "is a file" if directory.exists() else "does not exist"
+        raise RunFolderError(f"{directory} {what}: not an sts-pin output folder")
+    summary_path = directory / "summary.json"
+    if not summary_path.is_file():
+        raise RunFolderError(f"{directory}: not an sts-pin output folder (no summary.json)")
+    try:
+        summary = json.loads(summary_path.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as exc:  # JSONDecodeError and UnicodeDecodeError are ValueErrors
+        raise RunFolderError(f"{summary_path}: cannot be read ({_one_line(exc)})") from None
+    if not isinstance(summary, dict):
+        raise RunFolderError(f"{summary_path}: expected a JSON object, found {type(summary).__name__}")
+    parts: dict[str, dict[str, np.ndarray]] = {}
+    for key, (name, cols) in FILES.items():
+        path = directory / name
+        try:
+            with warnings.catch_warnings():  # numpy warns on an empty file; we raise below
+                warnings.simplefilter("ignore")
+                parts[key] = read_csv(path, cols)
+        except FileNotFoundError:
+            raise RunFolderError(f"{path}: missing (a run folder has {', '.join(n for n, _ in FILES.values())})") from None
+        except IndexError:  # numpy's reading of a header-only file
+            raise RunFolderError(f"{path}: no data rows (truncated?)") from None
+        except (OSError, ValueError) as exc:
+            reason = _one_line(exc).replace(f"{path}: ", "").split("; use `usecols`")[0]
+            raise RunFolderError(f"{path}: cannot be read, truncated or corrupt? ({reason})") from None
+    rows = {FILES[k][0]: len(v["time"]) for k, v in parts.items()}
+    if len(set(rows.values())) > 1:
+        listed = ", ".join(f"{n} {r}" for n, r in rows.items())
+        raise RunFolderError(f"{directory}: the tables differ in length ({listed} rows): a file is truncated")
+    n = next(iter(rows.values()))
+    time = parts["angles"]["time"]
+    if n < 2:
+        raise RunFolderError(f"{directory / FILES['angles'][0]}: {n} data rows; a run has at least 2 (truncated?)")
+    bad = np.flatnonzero(~(np.diff(time) > 0))
+    if not np.all(np.isfinite(time)) or bad.size:
+        row = int(bad[0]) + 2 if bad.size else int(np.flatnonzero(~np.isfinite(time))[0]) + 1
+        raise RunFolderError(f"{directory / FILES['angles'][0]}: time is not increasing at data row {row} (corrupt?)")
+    for key in ("torques", "com"):
+        if not np.array_equal(parts[key]["time"], time):
+            raise RunFolderError(f"{directory / FILES[key][0]}: its time column differs from "
+                                 f"{FILES['angles'][0]}'s (files from different runs?)")
+    return Tables(summary=summary, **parts)
 
 
 def _as_tables(source: Any) -> Tables:
@@ -36,8 +113,7 @@ def _as_tables(source: Any) -> Tables:
                             "expected sts_pin.tables.Tables")
         return tables
     if isinstance(source, (str, PathLike)):
-        from ..tables import load_tables
-        return load_tables(source)
+        return load_run(source)
     raise TypeError(f"expected Tables, a Result (with .tables()) or an output folder, "
                     f"got {type(source).__name__}")
 
@@ -82,8 +158,9 @@ def link_lengths(body=None) -> dict[str, float]:
     return {link.name: float(link.length) for link in body.links}
 
 
-def joint_positions(tables: Tables, model: str = "A", body=None) -> dict[str, np.ndarray]:
-    """Sagittal positions (N × 2 arrays of world x, y in m) of the chain's points over time.
+def joint_positions(tables: Tables, model: str = "A", body=None, index=None) -> dict[str, np.ndarray]:
+    """Sagittal positions (N × 2 arrays of world x, y in m) of the chain's points over time
+    (only at the samples ``index`` when given, then N = len(index)).
 
     Keys: ``toe`` (GTC, x = 0), ``ankle``, ``knee``, ``hip``, ``head`` (the HAT's far end) and
     ``heel`` (from ``summary["foot"]["heel_x_m"]``, default 0.16 m). ``model`` is ``"A"`` or
@@ -94,6 +171,8 @@ def joint_positions(tables: Tables, model: str = "A", body=None) -> dict[str, np
 
     chain = Body(body or body_parameters(tables))
     q = np.radians(np.column_stack([tables.angles[f"{j}_{model}"] for j in ("ankle", "knee", "hip")]))
+    if index is not None:
+        q = q[np.asarray(index, dtype=int)]
     points = np.array([chain.joint_points(qk) for qk in q])  # N × (ankle, knee, hip, head) × 2
     n = len(q)
     pts = {"toe": np.zeros((n, 2))}
