@@ -12,6 +12,7 @@ from .models import ModelA, ModelV
 from .params import ParameterError, SimulationConfig
 from .posture import check_reachable, com_ik_fixed_ankle, posture_family
 from .solve import output_grid
+from .components import BodyComponent, ComSource
 from .system import System
 from .trajectory import make_trajectory
 
@@ -35,6 +36,20 @@ class InitialState:
     """Ends of the seated posture family within the model-V limits, rad."""
     static_residual: float
     """Largest |state derivative| at t0 (0 for a static start; not 0 when a K_I is 0)."""
+
+
+def assemble(model_v: ModelV, model_a: ModelA, pid: JointPID, trajectory, actuator=None) -> System:
+    """The system in evaluation order: COMB → model-V → PID → actuator (muscles) → model-A."""
+    torque = "model_a.pid.torque" if actuator is None else actuator.torque_output
+    components = [ComSource(trajectory),
+                  BodyComponent(model_v, ("comb.position", "comb.velocity")),
+                  pid]
+    if actuator is not None:
+        components.append(actuator)
+    body_a = BodyComponent(model_a, (torque,), torque_input=torque)
+    components.append(body_a)
+    # states laid out as model-V, model-A, PID, actuator (the evaluation order differs)
+    return System(components, layout_order=components[:2] + [body_a, pid] + components[3:-1])
 
 
 def build(config: SimulationConfig) -> tuple[System, InitialState]:
@@ -78,7 +93,7 @@ def build(config: SimulationConfig) -> tuple[System, InitialState]:
         seat_height = float(hip[1] + seat_force / config.model_a.seat.stiffness)
         model_a.seat = Seat(config.model_a.seat, seat_height)
         hold = hold - jy * seat_force
-    system = System(model_v, model_a, pid, trajectory)
+    system = assemble(model_v, model_a, pid, trajectory)
     x0 = system.layout.pack({model_v.name: np.concatenate([q0, np.zeros(3)]),
                              model_a.name: np.concatenate([q0, np.zeros(3)]),
                              pid.name: pid.integral_for(hold)})

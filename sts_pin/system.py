@@ -1,17 +1,22 @@
-"""The interconnected system: state layout, right-hand side, analytic Jacobian.
+"""The interconnected system: state layout, right-hand side, component-chained Jacobian.
 
-One :class:`StateLayout` assigns every component its slice of the augmented state vector and
-the labels ``component.local_label`` (e.g. ``model_a.pid.integral[knee]``); nothing else indexes
-the global vector by number. Evaluation order (DESIGN.md §4): COMB source → model-V
-(kinematics, PD, cushions, ABA) → PID (reads θ_V, ω_V, θ_A, ω_A) → model-A (cushions, seat, ABA).
+:class:`StateLayout` assigns every component its slice of the augmented state vector and the
+labels ``component.local_label`` (e.g. ``model_a.pid.integral[knee]``,
+``muscles.activation[vas_int]``); nothing else indexes the global vector by number.
+:class:`System` stacks whatever components a run has (the interface is in
+:mod:`sts_pin.components`) and evaluates them in one explicit order (DESIGN.md §4):
+COMB source → model-V → PID (reads θ_V, ω_V, θ_A, ω_A) → muscles (optional) → model-A. Signals
+that copy a component's own state (θ_A, ω_A, …) are available to all before anything runs;
+every other input must be the output of an earlier component, so there is no fixed-point loop.
 Nothing flows back from model-A to model-V.
+
+The Jacobian is chained from each component's own partials: for each component in order,
+∂(its derivative)/∂x = ∂f/∂x_own + Σ ∂f/∂u · du/dx, and its outputs' du/dx likewise.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from .control.pid import JointPID
-from .models import ModelA, ModelV
 from .params import JOINTS
 
 
@@ -34,15 +39,11 @@ class StateLayout:
     def index(self, label: str) -> int:
         return self.labels.index(label)
 
-    def split(self, name: str, n_parts: int = 1):
-        """The component's slice, or that slice cut into ``n_parts`` equal sub-slices."""
+    def sub(self, name: str, local: slice) -> slice:
+        """The global slice of ``local`` (a slice of the component's own state)."""
         s = self.slices[name]
-        if n_parts == 1:
-            return s
-        n = (s.stop - s.start) // n_parts
-        if n * n_parts != s.stop - s.start:
-            raise ValueError(f"{name}: {s.stop - s.start} states do not split into {n_parts}")
-        return [slice(s.start + i * n, s.start + (i + 1) * n) for i in range(n_parts)]
+        start, stop, _ = local.indices(s.stop - s.start)
+        return slice(s.start + start, s.start + stop)
 
     def pack(self, parts: dict[str, np.ndarray]) -> np.ndarray:
         x = np.empty(self.size)
@@ -56,79 +57,130 @@ class StateLayout:
 
 
 class System:
-    """Model-V, model-A and the PIDs, integrated together."""
+    """Components integrated together; ``components`` are given in evaluation order,
+    ``layout_order`` (default: the same) fixes where their states sit in the vector."""
 
-    def __init__(self, model_v: ModelV, model_a: ModelA, pid: JointPID, trajectory):
-        self.model_v, self.model_a, self.pid, self.trajectory = model_v, model_a, pid, trajectory
-        self.layout = StateLayout([model_v, model_a, pid])
-        self._vq, self._vv = self.layout.split(model_v.name, 2)
-        self._aq, self._av = self.layout.split(model_a.name, 2)
-        self._z = self.layout.split(pid.name)
+    def __init__(self, components, layout_order=None):
+        self.components = list(components)
+        order = list(layout_order) if layout_order is not None else self.components
+        if sorted(c.name for c in order) != sorted(c.name for c in self.components):
+            raise ValueError("layout_order must hold the same components")
+        self.layout = StateLayout(order)
+        self._by_name = {c.name: c for c in self.components}
+        self._state_signals: dict[str, slice] = {}
+        for comp in self.components:
+            for sig, local in comp.state_outputs.items():
+                self._state_signals[sig] = self.layout.sub(comp.name, local)
+        known = set(self._state_signals)
+        for comp in self.components:
+            missing = [u for u in comp.inputs if u not in known]
+            if missing:
+                raise ValueError(f"{comp.name} reads {', '.join(missing)}, which no earlier "
+                                 f"component provides")
+            for y in comp.outputs:
+                if y in known:
+                    raise ValueError(f"signal {y!r} is produced twice")
+                known.add(y)
+        self._order = [(c, self.layout.slices[c.name]) for c in self.components]
+        self._state_items = list(self._state_signals.items())
         self.n_rhs = 0
         self.n_jac = 0
 
-    def _unpack(self, x):
-        return x[self._vq], x[self._vv], x[self._aq], x[self._av], x[self._z]
+    def __getitem__(self, name: str):
+        return self._by_name[name]
 
-    def _comb(self, t):
-        cx, cy, vx, vy = self.trajectory(t)
-        return np.array([cx, cy]), np.array([vx, vy])
+    def has(self, name: str) -> bool:
+        return name in self._by_name
+
+    # the components' models, for reporting (the rhs never uses these)
+    @property
+    def model_v(self):
+        return self._by_name["model_v"].model
+
+    @property
+    def model_a(self):
+        return self._by_name["model_a"].model
+
+    @property
+    def pid(self):
+        return self._by_name["model_a.pid"]
+
+    @property
+    def trajectory(self):
+        return self._by_name["comb"].trajectory
+
+    @property
+    def muscles(self):
+        return self._by_name.get("muscles")
+
+    def _evaluate(self, t, x):
+        sig = {name: x[s] for name, s in self._state_items}
+        dx = np.empty(self.layout.size)
+        for comp, s in self._order:
+            d, y = comp.evaluate(t, x[s], sig)
+            dx[s] = d
+            sig.update(y)
+        return dx, sig
 
     def rhs(self, t: float, x: np.ndarray) -> np.ndarray:
         self.n_rhs += 1
-        qv, vv, qa, va, z = self._unpack(x)
-        comb, comb_vel = self._comb(t)
-        av = self.model_v.acceleration(qv, vv, comb, comb_vel)
-        tau_pid = self.pid.output(z, qv, vv, qa, va)
-        aa = self.model_a.acceleration(qa, va, tau_pid)
-        dx = np.empty(self.layout.size)
-        dx[self._vq] = vv
-        dx[self._vv] = av
-        dx[self._aq] = va
-        dx[self._av] = aa
-        dx[self._z] = self.pid.derivative(qv, qa)
-        return dx
+        return self._evaluate(t, x)[0]
+
+    def signals(self, t: float, x: np.ndarray) -> dict[str, np.ndarray]:
+        """Every named signal at (t, x), e.g. ``model_a.pid.torque``."""
+        return self._evaluate(t, x)[1]
 
     def jacobian(self, t: float, x: np.ndarray) -> np.ndarray:
-        """∂(rhs)/∂x, from Pinocchio's ABA derivatives and each element's own partials."""
+        """∂(rhs)/∂x, chained from each component's own partials."""
         self.n_jac += 1
-        qv, vv, qa, va, z = self._unpack(x)
-        comb, comb_vel = self._comb(t)
-        pid = self.pid
-        tau_pid = pid.output(z, qv, vv, qa, va)
-        dv_dq, dv_dv = self.model_v.acceleration_partials(qv, vv, comb, comb_vel)
-        da_dq, da_dv, minv = self.model_a.acceleration_partials(qa, va, tau_pid)
-        vq, vv_, aq, av, zs = self._vq, self._vv, self._aq, self._av, self._z
-        jac = np.zeros((self.layout.size, self.layout.size))
-        eye = np.eye(vq.stop - vq.start)
-        jac[vq, vv_] = eye
-        jac[vv_, vq] = dv_dq
-        jac[vv_, vv_] = dv_dv
-        jac[aq, av] = eye
-        # ∂τ_CR/∂(θ_V, ω_V, θ_A, ω_A, z) = (K_P, K_D, −K_P, −K_D, K_I)
-        jac[av, vq] = minv * pid.kp
-        jac[av, vv_] = minv * pid.kd
-        jac[av, aq] = da_dq - minv * pid.kp
-        jac[av, av] = da_dv - minv * pid.kd
-        jac[av, zs] = minv * pid.ki
-        jac[zs, vq] = eye
-        jac[zs, aq] = -eye
+        n = self.layout.size
+        _, sig = self._evaluate(t, x)
+        cols = self._state_signals          # a state-copy signal's du/dx selects these columns
+        dsig: dict[str, np.ndarray] = {}    # du/dx of the other signals that depend on x
+        jac = np.zeros((n, n))
+
+        def add(target, d, name):
+            if name in cols:
+                target[:, cols[name]] += d
+            elif name in dsig:
+                target += d @ dsig[name]
+
+        for comp, s in self._order:
+            p = comp.partials(t, x[s], sig)
+            rows = jac[s]
+            if p.dx_dx is not None:
+                rows[:, s] += p.dx_dx
+            for name, d in p.dx_du.items():
+                add(rows, d, name)
+            for out in comp.outputs:
+                d_out = np.zeros((np.size(sig[out]), n))
+                if out in p.dy_dx:
+                    d_out[:, s] += p.dy_dx[out]
+                for name, d in p.dy_du.get(out, {}).items():
+                    add(d_out, d, name)
+                dsig[out] = d_out
         return jac
+
+    def state_signal(self, x: np.ndarray, name: str) -> np.ndarray:
+        """A state-copy signal (``model_a.q`` …) of a state or of a time series (columns = time)."""
+        return x[self._state_signals[name]]
 
     def limit_margin(self, t: float, x: np.ndarray) -> float:
         """1 − the largest cushion deformation fraction of both models; 0 at a maximum deformation."""
-        qv, _, qa, _, _ = self._unpack(x)
-        return 1.0 - max(self.model_v.cushion.fraction(qv).max(), self.model_a.cushion.fraction(qa).max())
+        fv = self.model_v.cushion.fraction(self.state_signal(x, "model_v.q"))
+        fa = self.model_a.cushion.fraction(self.state_signal(x, "model_a.q"))
+        return 1.0 - max(fv.max(), fa.max())
 
     def worst_cushion(self, x: np.ndarray) -> tuple[str, str, float]:
         """(model name, joint, fraction) of the most deformed cushion."""
-        qv, _, qa, _, _ = self._unpack(x)
-        fv, fa = self.model_v.cushion.fraction(qv), self.model_a.cushion.fraction(qa)
+        fv = self.model_v.cushion.fraction(self.state_signal(x, "model_v.q"))
+        fa = self.model_a.cushion.fraction(self.state_signal(x, "model_a.q"))
         if fv.max() >= fa.max():
             return self.model_v.name, JOINTS[int(fv.argmax())], float(fv.max())
         return self.model_a.name, JOINTS[int(fa.argmax())], float(fa.max())
 
     def unpack(self, x: np.ndarray) -> dict[str, np.ndarray]:
         """Named parts of a state (or of a time series of states, columns = time)."""
-        return {"q_v": x[self._vq], "v_v": x[self._vv], "q_a": x[self._aq],
-                "v_a": x[self._av], "integral": x[self._z]}
+        return {"q_v": self.state_signal(x, "model_v.q"), "v_v": self.state_signal(x, "model_v.v"),
+                "q_a": self.state_signal(x, "model_a.q"), "v_a": self.state_signal(x, "model_a.v"),
+                "integral": x[self.layout.slices["model_a.pid"]]}

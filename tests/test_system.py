@@ -31,7 +31,7 @@ def test_labels_name_every_state(built):
 def test_layout_rejects_duplicates_and_bad_lengths(built):
     system, _ = built
     with pytest.raises(ValueError, match="duplicate"):
-        StateLayout([system.model_v, system.model_v])
+        StateLayout([system["model_v"], system["model_v"]])
     with pytest.raises(ValueError, match="expected 3"):
         system.layout.pack({"model_a.pid": np.zeros(2)})
 
@@ -39,11 +39,9 @@ def test_layout_rejects_duplicates_and_bad_lengths(built):
 def test_reordering_components_leaves_the_rhs_unchanged(built):
     system, init = built
     from sts_pin.system import System
-    other = System(system.model_v, system.model_a, system.pid, system.trajectory)
-    other.layout = StateLayout([system.pid, system.model_a, system.model_v])
-    other._vq, other._vv = other.layout.split("model_v", 2)
-    other._aq, other._av = other.layout.split("model_a", 2)
-    other._z = other.layout.split("model_a.pid")
+    other = System(system.components, layout_order=system.components[::-1])
+    assert all(other.layout.slices[c.name] != system.layout.slices[c.name]
+               for c in system.components if c.state_labels)
     x = _state(system, init, [92.0, -60.0, 100.0], [91.5, -61.0, 101.0],
                np.array([0.1, 0.5, -0.2]), np.array([0.12, 0.45, -0.25]))
     parts = {name: x[s] for name, s in system.layout.slices.items()}
@@ -51,6 +49,18 @@ def test_reordering_components_leaves_the_rhs_unchanged(built):
     dx, dy = system.rhs(1.2, x), other.rhs(1.2, y)
     for name, s in system.layout.slices.items():
         np.testing.assert_allclose(dy[other.layout.slices[name]], dx[s], rtol=1e-12)
+    Jx, Jy = system.jacobian(1.2, x), other.jacobian(1.2, y)
+    for a, sa in system.layout.slices.items():
+        for b, sb in system.layout.slices.items():
+            np.testing.assert_allclose(Jy[other.layout.slices[a], other.layout.slices[b]], Jx[sa, sb],
+                                       rtol=1e-12, atol=1e-12)
+
+
+def test_system_rejects_an_input_nobody_provides(built):
+    system, _ = built
+    from sts_pin.system import System
+    with pytest.raises(ValueError, match="reads model_a.pid.torque"):
+        System([c for c in system.components if c.name != "model_a.pid"])
 
 
 CASES = {

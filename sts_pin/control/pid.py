@@ -8,18 +8,39 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..components import Partials
 from ..params import JOINTS, PIDGains
 
 
 class JointPID:
+    """Component: inputs θ_V, ω_V (model-V) and θ_A, ω_A (model-A); output τ_CR."""
+
     name = "model_a.pid"
     state_labels = tuple(f"integral[{j}]" for j in JOINTS)
     """∫(θ_V − θ_A) dt per joint, rad s."""
+    inputs = ("model_v.q", "model_v.v", "model_a.q", "model_a.v")
+    outputs = ("model_a.pid.torque",)
+    state_outputs: dict = {}
 
     def __init__(self, gains: PIDGains):
         self.kp = np.array(gains.kp, dtype=float)
         self.kd = np.array(gains.kd, dtype=float)
         self.ki = np.array(gains.ki, dtype=float)
+        eye = np.eye(3)
+        self._partials = Partials(
+            dx_du={"model_v.q": eye, "model_a.q": -eye},
+            dy_dx={"model_a.pid.torque": np.diag(self.ki)},
+            dy_du={"model_a.pid.torque": {"model_v.q": np.diag(self.kp), "model_v.v": np.diag(self.kd),
+                                          "model_a.q": -np.diag(self.kp), "model_a.v": -np.diag(self.kd)}})
+
+    def evaluate(self, t, z, u):
+        qv, qa = u["model_v.q"], u["model_a.q"]
+        tau = self.kp * (qv - qa) + self.kd * (u["model_v.v"] - u["model_a.v"]) + self.ki * z
+        return qv - qa, {"model_a.pid.torque": tau}
+
+    def partials(self, t, z, u) -> Partials:
+        """Constant: ∂ż/∂(θ_V, θ_A) = (I, −I); ∂τ_CR/∂(z, θ_V, ω_V, θ_A, ω_A) = (K_I, K_P, K_D, −K_P, −K_D)."""
+        return self._partials
 
     def output(self, integral, theta_v, omega_v, theta_a, omega_a) -> np.ndarray:
         """τ_CR (eq 32), N m."""

@@ -1,0 +1,105 @@
+"""The component interface of :class:`sts_pin.system.System`, and adapters for the two bodies.
+
+A component has a unique ``name``, its ``state_labels``, the named signals it reads
+(``inputs``) and writes (``outputs``), and the signals that are plain copies of parts of its own
+state (``state_outputs``: local slices, readable by every component before anything is
+evaluated). It provides
+
+- ``evaluate(t, x, u) -> (dx, y)``: its state derivative and output signals from (t, its own
+  state x, the input signals u by name);
+- ``partials(t, x, u) -> Partials``: ∂dx/∂x, ∂dx/∂u, ∂y/∂x, ∂y/∂u. Blocks left out are zero.
+
+The system chains these into the Jacobian of the whole right-hand side; nothing outside
+:mod:`sts_pin.system` knows where a component sits in the global state vector (DESIGN.md §4).
+Signal names follow the labels: ``model_a.q``, ``model_a.pid.torque``, ``muscles.torque``.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .params import JOINTS
+
+
+@dataclass
+class Partials:
+    """Local partial derivatives of a component at one point; missing blocks are zero."""
+
+    dx_dx: np.ndarray | None = None
+    """∂(state derivative)/∂(own state), n × n."""
+    dx_du: dict[str, np.ndarray] = field(default_factory=dict)
+    """∂(state derivative)/∂(input signal), n × m per input."""
+    dy_dx: dict[str, np.ndarray] = field(default_factory=dict)
+    """∂(output)/∂(own state), k × n per output."""
+    dy_du: dict[str, dict[str, np.ndarray]] = field(default_factory=dict)
+    """∂(output)/∂(input), k × m per (output, input)."""
+
+
+class ComSource:
+    """The desired COM path COMB(t) (eq 45 reads its position and velocity); no state."""
+
+    name = "comb"
+    state_labels = ()
+    state_outputs: dict[str, slice] = {}
+    inputs = ()
+    outputs = ("comb.position", "comb.velocity")
+
+    def __init__(self, trajectory):
+        self.trajectory = trajectory
+        self._empty = np.empty(0)
+
+    def evaluate(self, t, x, u):
+        cx, cy, vx, vy = self.trajectory(t)
+        return self._empty, {"comb.position": np.array([cx, cy]), "comb.velocity": np.array([vx, vy])}
+
+    def partials(self, t, x, u) -> Partials:
+        return Partials()
+
+
+_Q, _V = slice(0, 3), slice(3, 6)
+
+
+class BodyComponent:
+    """Model-V or model-A as a component: state (q, v), q̇ = v, v̇ = the model's acceleration.
+
+    ``inputs`` are passed to ``model.acceleration(q, v, *inputs)`` in order. ``torque_input``
+    names the signal of the joint torque driving the body (model-A: the PID torque, or the
+    muscles' torque when a run has muscles); its partial is M⁻¹ (from the model's
+    ``acceleration_partials``). Model-V's inputs (COMB) depend on time only.
+    """
+
+    def __init__(self, model, inputs: tuple[str, ...], torque_input: str | None = None):
+        self.model = model
+        self.name = model.name
+        self.state_labels = model.state_labels
+        self.inputs = tuple(inputs)
+        self.torque_input = torque_input
+        self.outputs = ()
+        self.state_outputs = {f"{self.name}.q": _Q, f"{self.name}.v": _V}
+        self._dx = np.empty(6)
+        self._jac = np.zeros((6, 6))
+        self._jac[_Q, _V] = np.eye(3)
+
+    def evaluate(self, t, x, u):
+        q, v = x[_Q], x[_V]
+        dx = self._dx.copy()
+        dx[_Q] = v
+        dx[_V] = self.model.acceleration(q, v, *(u[name] for name in self.inputs))
+        return dx, {}
+
+    def partials(self, t, x, u) -> Partials:
+        q, v = x[_Q], x[_V]
+        parts = self.model.acceleration_partials(q, v, *(u[name] for name in self.inputs))
+        jac = self._jac.copy()
+        jac[_V, _Q], jac[_V, _V] = parts[0], parts[1]
+        out = Partials(dx_dx=jac)
+        if self.torque_input is not None:
+            dtau = np.zeros((6, 3))
+            dtau[_V] = parts[2]
+            out.dx_du[self.torque_input] = dtau
+        return out
+
+
+def joint_labels(prefix: str) -> tuple[str, ...]:
+    return tuple(f"{prefix}[{j}]" for j in JOINTS)
