@@ -201,7 +201,12 @@ def main() -> None:
         coef, *_ = np.linalg.lstsq(A, b, rcond=None)
         fit_L = vals @ coef
         fit_R = np.column_stack([-d @ coef for d in ders])
-        out["muscles"][m] = {"joints": list(joints), "exponents": [list(e) for e in exps],
+        mu = leg.muscles[m]
+        out["muscles"][m] = {"osim": {"max_isometric_force": mu.getMaxIsometricForce(),
+                                      "optimal_fiber_length": mu.getOptimalFiberLength(),
+                                      "tendon_slack_length": mu.getTendonSlackLength(),
+                                      "pennation_angle_at_optimal": mu.getPennationAngleAtOptimalFiberLength()},
+                             "joints": list(joints), "exponents": [list(e) for e in exps],
                              "coefficients": coef.tolist(),
                              "fit_rms_length_m": float(np.sqrt(np.mean((fit_L - L) ** 2))),
                              "fit_max_moment_arm_error_m": float(np.abs(fit_R - R).max())}

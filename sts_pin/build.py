@@ -9,6 +9,7 @@ from .body import Body
 from .control.pid import JointPID
 from .elements.seat import Seat
 from .models import ModelA, ModelV
+from .muscles import make_actuator
 from .params import ParameterError, SimulationConfig
 from .posture import check_reachable, com_ik_fixed_ankle, posture_family
 from .solve import output_grid
@@ -93,10 +94,14 @@ def build(config: SimulationConfig) -> tuple[System, InitialState]:
         seat_height = float(hip[1] + seat_force / config.model_a.seat.stiffness)
         model_a.seat = Seat(config.model_a.seat, seat_height)
         hold = hold - jy * seat_force
-    system = assemble(model_v, model_a, pid, trajectory)
-    x0 = system.layout.pack({model_v.name: np.concatenate([q0, np.zeros(3)]),
-                             model_a.name: np.concatenate([q0, np.zeros(3)]),
-                             pid.name: pid.integral_for(hold)})
+    actuator = make_actuator(config)
+    system = assemble(model_v, model_a, pid, trajectory, actuator)
+    parts = {model_v.name: np.concatenate([q0, np.zeros(3)]),
+             model_a.name: np.concatenate([q0, np.zeros(3)]),
+             pid.name: pid.integral_for(hold)}
+    if actuator is not None:
+        parts[actuator.name] = actuator.initial_state(q0, np.zeros(3), hold)
+    x0 = system.layout.pack(parts)
     start_acc = float(np.abs(system.rhs(0.0, x0)).max())
     system.n_rhs = 0
     return system, InitialState(x0, q0, seated.residual, sag, seat_force, seat_height, float(hip[0]),

@@ -209,6 +209,157 @@ class SeatParameters:
         _non_negative("seat.damping", self.damping)
 
 
+MUSCLES = ("glut_max2", "psoas", "semimem", "rect_fem", "bifemsh", "vas_int", "med_gas", "soleus",
+           "tib_ant")
+"""The nine muscles of ``squatToStand_3dof9musc.osim`` (OpenSim Moco), without the ``_r``."""
+MUSCLE_MODELS = ("none", "alternate-hill", "hill")
+TENDONS = ("rigid", "compliant")
+
+
+def _per_muscle(name: str, names: tuple, values: tuple, check) -> None:
+    if len(values) != len(names):
+        raise ParameterError(f"{name} needs {len(names)} values ({', '.join(names)}), got {len(values)}")
+    for muscle, value in zip(names, values):
+        check(f"{name}[{muscle}]", value)
+
+
+@dataclass(frozen=True)
+class HillMuscleParameters:
+    """The nine-muscle physiological musculotendon model (thesis §3.3; De Groote et al. 2016).
+
+    Per-muscle tuples follow ``names``. Defaults are ``squatToStand_3dof9musc.osim``'s
+    published values (Moco's squat-to-stand example). That model, like Table 1, is one leg
+    carrying the whole trunk, and its forces are already twice Rajagopal et al. 2016's
+    (vas_int 2 × 4797 N, soleus 2 × 3962 N): its authors doubled them "to model both legs as
+    one". They are used as they are (``force_scale`` = 1).
+    """
+
+    names: tuple[str, ...] = MUSCLES
+    """Muscles of the run, a subset of the nine (lengths fitted to OpenSim; sts_pin/data)."""
+    max_isometric_force: tuple[float, ...] = (3337.583607, 2697.344262, 4105.465574, 2191.740984,
+                                              557.114754, 9593.95082, 4690.57377, 7924.996721,
+                                              2116.818162)
+    """F_max per muscle, N (.osim ``max_isometric_force``)."""
+    optimal_fiber_length: tuple[float, ...] = (0.157, 0.1169, 0.096, 0.0759, 0.1103, 0.1293, 0.051,
+                                               0.044, 0.0683)
+    """l_opt per muscle, m (.osim ``optimal_fiber_length``)."""
+    tendon_slack_length: tuple[float, ...] = (0.067887151, 0.096120708, 0.3067, 0.448493537,
+                                              0.105817219, 0.17221067, 0.398716333, 0.276755872,
+                                              0.240461026)
+    """l_s per muscle, m (.osim ``tendon_slack_length``)."""
+    pennation_angle_at_optimal: tuple[float, ...] = (0.36738206, 0.27991397, 0.2239, 0.2170149,
+                                                     0.26422317, 0.06309973, 0.16568155, 0.38142888,
+                                                     0.19518281)
+    """α_0 per muscle at l_opt, rad (.osim ``pennation_angle_at_optimal``)."""
+    force_scale: float = 1.0
+    """Multiplier of every F_max, dimensionless (1: the .osim's forces, already doubled)."""
+    tendon: str = "rigid"
+    """``rigid`` (fibre length from the joint angles) or ``compliant`` (normalised tendon force
+    as a state; De Groote 2016 tendon curve)."""
+    tendon_strain_at_one_norm_force: float = 0.049
+    """Tendon strain at F_max, dimensionless (Moco's refit of De Groote 2016)."""
+    max_contraction_velocity: float = 10.0
+    """v_max, optimal fibre lengths per second (De Groote 2016)."""
+    fiber_damping: float = 0.01
+    """β_d, normalised fibre damping, dimensionless (Moco)."""
+    passive_force_scale: float = 0.5
+    """Multiplier of the De Groote passive fibre force f_PE, dimensionless (1: the paper's
+    curve; 0: ignored, as Moco's squat-to-stand example does). Chosen, not published: the
+    thesis's seated posture (hip 108°, all the trunk lean at the hip) stretches glut_max2 and
+    semimem to 1.5 l_opt; with 1 their passive hip extension exceeds the flexors' reach by
+    27 N m, with 0 the extensors fall 20 N m short of the −51 N m hold, and only a scale in
+    about [0.21, 0.71] lets the seated start be static (docs/MUSCLES.md)."""
+    activation_time_constant: float = 0.015
+    """τ_a, s (De Groote 2016)."""
+    deactivation_time_constant: float = 0.060
+    """τ_d, s (De Groote 2016)."""
+    activation_smoothing: float = 10.0
+    """b of f = ½ tanh(b (e − a)) in the activation dynamics, dimensionless (De Groote 2016)."""
+    regularisation: float = 1e-3
+    """ε of the excitation rule min |τ(e) − τ_demand|² + ε |e|² (N m)², per unit excitation².
+    Small: the rule is then the least sum of squared excitations meeting the demand."""
+
+    def __post_init__(self) -> None:
+        p = "model_a.muscles"
+        if len(self.names) == 0:
+            raise ParameterError(f"{p}.names needs at least one muscle of {', '.join(MUSCLES)}")
+        for k, name in enumerate(self.names):
+            if name not in MUSCLES:
+                raise ParameterError(f"{p}.names[{k}]: unknown muscle {name!r}; known: {', '.join(MUSCLES)}")
+        if len(set(self.names)) != len(self.names):
+            raise ParameterError(f"{p}.names: a muscle is listed twice")
+        _per_muscle(f"{p}.max_isometric_force", self.names, self.max_isometric_force, _positive)
+        _per_muscle(f"{p}.optimal_fiber_length", self.names, self.optimal_fiber_length, _positive)
+        _per_muscle(f"{p}.tendon_slack_length", self.names, self.tendon_slack_length, _positive)
+
+        def pennation(name, value):
+            if not (isinstance(value, (int, float)) and 0.0 <= value < math.pi / 2):
+                raise ParameterError(f"{name} must be in [0, pi/2) rad, got {value!r}")
+        _per_muscle(f"{p}.pennation_angle_at_optimal", self.names, self.pennation_angle_at_optimal, pennation)
+        _positive(f"{p}.force_scale", self.force_scale)
+        if self.tendon not in TENDONS:
+            raise ParameterError(f"{p}.tendon must be one of {', '.join(TENDONS)}, got {self.tendon!r}")
+        for field_name in ("tendon_strain_at_one_norm_force", "max_contraction_velocity",
+                           "activation_time_constant", "deactivation_time_constant",
+                           "activation_smoothing", "regularisation"):
+            _positive(f"{p}.{field_name}", getattr(self, field_name))
+        _non_negative(f"{p}.fiber_damping", self.fiber_damping)
+        _non_negative(f"{p}.passive_force_scale", self.passive_force_scale)
+
+
+@dataclass(frozen=True)
+class AlternateHillParameters:
+    """The thesis's alternate Hill muscle (eq 5-12, Table 2), one unit per joint.
+
+    Table 2 writes its elements in electrical-analogy units; read here as mechanical ones:
+    F → compliance m/N, Ω → resistance N s/m, g → mass (converted to kg). DESIGN.md §3,
+    docs/MUSCLES.md.
+    """
+
+    c_s: float = 1.01e-5
+    """Series-elastic compliance C_s, m/N (Table 2: 1.01e-5 F)."""
+    c_p: float = 3.125e-4
+    """Parallel-elastic compliance C_p, m/N (Table 2: 3.125e-4 F)."""
+    b: float = 1200.0
+    """Contractile damping B, N s/m (Table 2: 1200 Ω)."""
+    m: float = 0.001
+    """Contractile-element mass m, kg (Table 2: 1 g)."""
+    m_1: float = 0.070
+    """Muscle mass m_1, kg (Table 2: 70 g); moves with the insertion (series actuator)."""
+    b_gto: float = 3200.0
+    """Golgi tendon organ damping B_gto, N s/m (Table 2: 3200 Ω)."""
+    c_gto: float = 0.001
+    """GTO compliance C_gto, m/N (Table 2: 0.001 F)."""
+    r_sp: float = 1200.0
+    """Spindle damping R_sp, N s/m (Table 2: 1200 Ω)."""
+    c_sp: float = 0.001
+    """Spindle compliance C_sp, m/N (Table 2: 0.001 F)."""
+    c_sr: float = 2.5e-4
+    """Spindle sensory-region compliance C_sr, m/N (Table 2: 2.5e-4 F)."""
+    m_2: float = 1.2
+    """Spindle mass m_2, kg (Table 2: 1200 g; "mass of human body" in §4.2)."""
+    disturbance: float = 0.0
+    """The modulated effort "Constant" of eq 11-12 (§4.2: a 10 % body-mass tolerance), N."""
+    moment_arm: tuple[float, float, float] = (0.05, 0.05, 0.05)
+    """Moment arm of each joint's unit, m (not in the thesis: chosen; the joint torque it gives
+    does not depend on it at rest)."""
+    gto_feedback_gain: float = 0.0
+    """Gain of the GTO tension error fed back to the contractile effort, dimensionless
+    (0: the sensory signals are recorded only; the thesis's "message to the brain")."""
+    spindle_feedback_gain: float = 0.0
+    """Gain of the spindle stretch signal (q40/C_sp, N) fed back to the contractile effort,
+    dimensionless (0: recorded only)."""
+
+    def __post_init__(self) -> None:
+        p = "model_a.alternate_hill"
+        for field_name in ("c_s", "c_p", "b", "m", "m_1", "b_gto", "c_gto", "r_sp", "c_sp", "c_sr", "m_2"):
+            _positive(f"{p}.{field_name}", getattr(self, field_name))
+        _finite(f"{p}.disturbance", self.disturbance)
+        _per_joint(f"{p}.moment_arm", self.moment_arm, _positive)
+        _finite(f"{p}.gto_feedback_gain", self.gto_feedback_gain)
+        _finite(f"{p}.spindle_feedback_gain", self.spindle_feedback_gain)
+
+
 @dataclass(frozen=True)
 class ModelAParameters:
     """The actual body of thesis §4.7, §5.1, §5.3: PIDs, physiological damping, model-A limits."""
@@ -219,6 +370,10 @@ class ModelAParameters:
     limits: JointLimits = TABLE5_MODEL_A
     cushion: CushionParameters = CushionParameters()
     seat: SeatParameters = SeatParameters()
+    muscles: HillMuscleParameters = HillMuscleParameters()
+    """Nine-muscle model, used when ``SimulationConfig.muscles`` is ``hill``."""
+    alternate_hill: AlternateHillParameters = AlternateHillParameters()
+    """Thesis muscle, used when ``SimulationConfig.muscles`` is ``alternate-hill``."""
 
     def __post_init__(self) -> None:
         _per_joint("model_a.physiological_damping", self.physiological_damping, _non_negative)
@@ -322,6 +477,14 @@ class SimulationConfig:
     solver: SolverParameters = SolverParameters()
     trajectory_csv: str | None = None
     """Optional path of a user ``time,x,y`` COMB file (s, m); replaces ``trajectory`` when set."""
+    muscles: str = "none"
+    """What turns the PID torque demand into joint torque: ``none`` (the PID torque itself),
+    ``alternate-hill`` (thesis eq 5-12, ``model_a.alternate_hill``) or ``hill`` (nine
+    De Groote 2016 musculotendons, ``model_a.muscles``)."""
+
+    def __post_init__(self) -> None:
+        if self.muscles not in MUSCLE_MODELS:
+            raise ParameterError(f"muscles must be one of {', '.join(MUSCLE_MODELS)}, got {self.muscles!r}")
 
     def replace(self, **changes: Any) -> "SimulationConfig":
         return dataclasses.replace(self, **changes)

@@ -1,0 +1,87 @@
+"""The rule that turns each joint's torque demand into muscle excitations in [0, 1].
+
+Given the joint torque per unit excitation of each muscle, G (3 × n: R(q)ᵀ diag(F_active)), and
+the torque the muscles must add to their passive torque, b = τ_demand − R(q)ᵀ F_passive, the
+excitations are
+
+    e = argmin |G e − b|² + ε |e|²   subject to 0 ≤ e ≤ 1,
+
+the least sum of squared excitations that meets the demand (ε small) and, where the demand is
+beyond the muscles, the one closest to it: the shortfall b − G e is then reported, never hidden.
+ε > 0 keeps the problem strictly convex, so the solution is unique and continuous in (G, b).
+Solved by an active-set method on the box, warm-started from the previous call's active set
+(a cache only: the optimum does not depend on it). Within an active set the solution is
+e_free = G_fᵀ (G_f G_fᵀ + ε I)⁻¹ (b − G_u 1) (u: the muscles at 1), which gives the partials.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+
+def _solve3(K: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """K⁻¹ c for a 3 × 3 matrix by cofactors (np.linalg.solve costs more on this size)."""
+    (a, b, d), (e, f, g), (h, i, j) = K.tolist()
+    x, y, z = c.tolist()
+    A, B, C = f * j - g * i, g * h - e * j, e * i - f * h
+    det = a * A + b * B + d * C
+    return np.array([A * x + (d * i - b * j) * y + (b * g - d * f) * z,
+                     B * x + (a * j - d * h) * y + (d * e - a * g) * z,
+                     C * x + (b * h - a * i) * y + (a * f - b * e) * z]) / det
+
+
+class ExcitationRule:
+    def __init__(self, n: int, regularisation: float):
+        self.n = n
+        self.eps = float(regularisation)
+        self._lower = np.zeros(n, dtype=bool)
+        self._upper = np.zeros(n, dtype=bool)
+        self._eye = self.eps * np.eye(3)
+
+    def solve(self, G: np.ndarray, b: np.ndarray):
+        """(e, free mask, upper mask, λ) with λ = (G_f G_fᵀ + ε I)⁻¹ (b − G_u 1)."""
+        lower, upper = self._lower, self._upper
+        for _ in range(4 * self.n + 4):
+            free = ~(lower | upper)
+            Gf = G * free
+            c = b - G @ upper
+            lam = _solve3(Gf @ Gf.T + self._eye, c)
+            e = np.where(free, G.T @ lam, upper)
+            low, high = free & (e < 0.0), free & (e > 1.0)
+            if low.any() or high.any():
+                lower = lower | low
+                upper = upper | high
+                continue
+            # KKT at the bounds: release the worst wrongly held muscle, if any
+            g = G.T @ lam                  # the value each muscle would take if free
+            wrong = np.where(lower, g, 0.0) + np.where(upper, 1.0 - g, 0.0)
+            k = int(np.argmax(wrong))
+            if wrong[k] > 1e-12:
+                lower, upper = lower.copy(), upper.copy()
+                lower[k] = upper[k] = False
+                continue
+            break
+        else:  # pragma: no cover - the box QP always settles within these iterations
+            raise RuntimeError("excitation rule: active set did not settle")
+        self._lower, self._upper = lower, upper
+        return np.clip(e, 0.0, 1.0), free, upper, lam
+
+    def partials(self, G, b, e, free, upper, lam, dG, db):
+        """de/dp for directions p: dG (P × 3 × n) and db (P × 3); returns n × P."""
+        Gf = G[:, free]
+        H = np.linalg.solve(Gf @ Gf.T + self._eye, np.eye(3))          # K⁻¹
+        dGf = dG[:, :, free]
+        dc = db - dG[:, :, upper].sum(axis=2)                          # P × 3
+        ef = e[free]
+        # de_f = dG_fᵀ λ + G_fᵀ K⁻¹ (dc − dG_f e_f − G_f dG_fᵀ λ)
+        inner = dc - np.einsum("pjf,f->pj", dGf, ef) - np.einsum("jf,pkf,k->pj", Gf, dGf, lam)
+        def_ = np.einsum("pjf,j->fp", dGf, lam) + Gf.T @ H @ inner.T
+        out = np.zeros((self.n, db.shape[0]))
+        out[free] = def_
+        return out
+
+    def demand_partials(self, G, free):
+        """de/db, n × 3."""
+        Gf = G[:, free]
+        out = np.zeros((self.n, 3))
+        out[free] = Gf.T @ np.linalg.solve(Gf @ Gf.T + self._eye, np.eye(3))
+        return out

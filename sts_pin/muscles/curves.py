@@ -1,0 +1,83 @@
+"""De Groote et al. 2016 musculotendon curves (Ann Biomed Eng 44:2922), with Moco's constants.
+
+As OpenSim Moco's ``DeGrooteFregly2016Muscle`` (``shared/reference/hill_curves.md``). Lengths
+are normalised by the optimal fibre length (fibre) or the tendon slack length (tendon), the
+fibre velocity by v_max·l_opt, forces by the max isometric force. Every function returns the
+value and its derivative, vectorised over muscles.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+# active force-length: three Gaussians with length-dependent widths (Moco's refit)
+B1 = np.array([0.815067, 0.433005, 0.1])
+B2 = np.array([1.055033, 0.716775, 1.0])
+B3 = np.array([0.162385, -0.029947, 0.353553])
+B4 = np.array([0.063303, 0.200357, 0.0])
+# passive force-length
+K_PE = 4.0
+E0_PE = 0.6
+_PE_OFFSET = math.exp(K_PE * (0.2 - 1.0) / E0_PE)
+_PE_DENOM = math.exp(K_PE) - _PE_OFFSET
+# force-velocity
+D1, D2, D3, D4 = -0.32113, -8.149, -0.374, 0.88253
+# tendon (Moco's refit: strain 0.049 at the max isometric force)
+C1, C2, C3 = 0.2, 1.0, 0.2
+
+
+def active_force_length(l, derivative: bool = True):
+    """f_L(l̃) and df_L/dl̃ (None unless ``derivative``)."""
+    l = np.asarray(l, dtype=float)[..., None]
+    d = l - B2
+    w = B3 + B4 * l
+    z = d / w
+    g = B1 * np.exp(-0.5 * z * z)
+    if not derivative:
+        return g.sum(-1), None
+    dz = (w - d * B4) / (w * w)
+    return g.sum(-1), (-g * z * dz).sum(-1)
+
+
+def passive_force_length(l, derivative: bool = True):
+    """f_PE(l̃) and its derivative."""
+    e = np.exp((K_PE / E0_PE) * (np.asarray(l, dtype=float) - 1.0))
+    return (e - _PE_OFFSET) / _PE_DENOM, (e * (K_PE / E0_PE) / _PE_DENOM if derivative else None)
+
+
+def force_velocity(v, derivative: bool = True):
+    """f_V(ṽ) (ṽ = fibre velocity / (v_max l_opt), lengthening positive) and its derivative."""
+    u = D2 * np.asarray(v, dtype=float) + D3
+    value = D1 * np.arcsinh(u) + D4          # ln(u + √(u² + 1)), without its cancellation
+    return value, (D1 * D2 / np.sqrt(u * u + 1.0) if derivative else None)
+
+
+def tendon_force_length(l_t, strain_at_one: float = 0.049):
+    """f_T(l̃_T) = c1 exp(k_T (l̃_T − c2)) − c3 with k_T = ln((1 + c3)/c1)/strain, and its derivative."""
+    k = math.log((1.0 + C3) / C1) / strain_at_one
+    e = C1 * np.exp(k * (np.asarray(l_t, dtype=float) - C2))
+    return e - C3, k * e
+
+
+def tendon_length_for_force(f, strain_at_one: float = 0.049):
+    """Inverse of :func:`tendon_force_length`: l̃_T for a normalised tendon force f > −c3."""
+    k = math.log((1.0 + C3) / C1) / strain_at_one
+    return C2 + np.log((np.asarray(f, dtype=float) + C3) / C1) / k
+
+
+def activation_rate(e, a, tau_act: float, tau_deact: float, smoothing: float):
+    """De Groote 2016 activation dynamics: ȧ and its partials (∂ȧ/∂e, ∂ȧ/∂a).
+
+    ȧ = ((f + ½)/(τa (½ + 3a/2)) + (½ − f)(½ + 3a/2)/τd)(e − a), f = ½ tanh(b (e − a)).
+    """
+    d = e - a
+    th = np.tanh(smoothing * d)
+    f = 0.5 * th
+    df = 0.5 * smoothing * (1.0 - th * th)
+    s = 0.5 + 1.5 * a
+    k = (f + 0.5) / (tau_act * s) + (0.5 - f) * s / tau_deact
+    dk_df = 1.0 / (tau_act * s) - s / tau_deact
+    dk_ds = -(f + 0.5) / (tau_act * s * s) + (0.5 - f) / tau_deact
+    rate = k * d
+    return rate, k + d * dk_df * df, -k + d * (-dk_df * df + 1.5 * dk_ds)

@@ -1,0 +1,172 @@
+"""Nine De Groote 2016 musculotendons on model-A's ankle, knee and hip (thesis §3.3).
+
+Chain (DESIGN.md §3): PID torque demand τ_d → excitation rule (:mod:`.allocation`) → excitations
+e ∈ [0, 1] → activation dynamics (τa 15 ms, τd 60 ms) → fibre forces → joint torque
+τ = R(q)ᵀ F on model-A. Rigid tendon: the tendon stays at its slack length l_s, so the fibre
+follows the joint angles. Pennation at constant fibre thickness h = l_opt sin α₀:
+l_M = √(h² + (L − l_s)²), cos α = (L − l_s)/l_M, fibre velocity v_M = cos α · dL/dt with
+dL/dt = −R(q)·ω. Tendon force F = F_max cos α (a f_L(l̃_M) f_V(ṽ_M) + f_PE(l̃_M) + β_d ṽ_M),
+l̃_M = l_M/l_opt, ṽ_M = v_M/(v_max l_opt).
+
+Every muscle is a component state ``muscles.activation[<name>]``; the muscles' partials feed the
+system's chained Jacobian.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..components import Partials
+from ..params import JOINTS, HillMuscleParameters, ParameterError
+from . import curves
+from .allocation import ExcitationRule
+from .geometry import MuscleGeometry
+
+_DEMAND, _Q, _V = "model_a.pid.torque", "model_a.q", "model_a.v"
+LN_MIN, LN_MAX = 0.2, 1.8
+
+
+class HillMuscles:
+    """Component: state activations; inputs τ_d, θ_A, ω_A; output ``muscles.torque``."""
+
+    name = "muscles"
+    inputs = (_DEMAND, _Q, _V)
+    outputs = ("muscles.torque",)
+    torque_output = "muscles.torque"
+    state_outputs: dict = {}
+    model = "hill"
+
+    def __init__(self, params: HillMuscleParameters):
+        self.params = p = params
+        self.names = tuple(p.names)
+        n = self.n = len(self.names)
+        self.state_labels = tuple(f"activation[{m}]" for m in self.names)
+        self.geometry = MuscleGeometry(self.names)
+        self.fmax = np.array(p.max_isometric_force, dtype=float) * p.force_scale
+        self.lopt = np.array(p.optimal_fiber_length, dtype=float)
+        self.slack = np.array(p.tendon_slack_length, dtype=float)
+        self.height = self.lopt * np.sin(np.array(p.pennation_angle_at_optimal, dtype=float))
+        self.vscale = p.max_contraction_velocity * self.lopt
+        self._h2 = self.height ** 2
+        self._fcos_scale = self.fmax
+        self.passive_scale = p.passive_force_scale
+        self.rule = ExcitationRule(n, p.regularisation)
+        self._act = (p.activation_time_constant, p.deactivation_time_constant, p.activation_smoothing)
+
+    # -- mechanics ------------------------------------------------------------------------
+    def mechanics(self, q, v, derivative: bool = True):
+        """Fibre state and forces along the tendon at (θ_A, ω_A): a dict of per-muscle arrays."""
+        L, R = self.geometry.length_and_moment_arms(q)
+        w = L - self.slack
+        lm = np.sqrt(self._h2 + w * w)
+        cos = w / lm
+        vmt = -(R @ v)
+        vm = vmt * cos
+        # Moco's bounds on the normalised fibre length; outside them the curves are held (and
+        # the rhs stays finite at the wild trial states a stiff solver may probe)
+        ln_raw = lm / self.lopt
+        ln, vn = np.clip(ln_raw, LN_MIN, LN_MAX), vm / self.vscale
+        fl, dfl = curves.active_force_length(ln, derivative)
+        fpe, dfpe = curves.passive_force_length(ln, derivative)
+        if derivative:
+            inside = (ln_raw > LN_MIN) & (ln_raw < LN_MAX)
+            dfl, dfpe = dfl * inside, dfpe * inside
+        fv, dfv = curves.force_velocity(vn, derivative)
+        k = self._fcos_scale * cos
+        active = k * fl * fv
+        passive = k * (self.passive_scale * fpe + self.params.fiber_damping * vn)
+        return dict(L=L, R=R, w=w, lm=lm, cos=cos, vmt=vmt, vm=vm, ln=ln, vn=vn, fl=fl, dfl=dfl,
+                    fpe=fpe, dfpe=dfpe, fv=fv, dfv=dfv, active=active, passive=passive)
+
+    def _mechanics_partials(self, m):
+        """∂(active, passive)/∂w and ∂/∂(dL/dt), per muscle."""
+        cos, lm = m["cos"], m["lm"]
+        sin2 = 1.0 - cos * cos
+        dcos_dw = sin2 / lm
+        dln_dw = cos / self.lopt
+        dvn_dw = m["vmt"] * dcos_dw / self.vscale
+        dvn_dv = cos / self.vscale
+        beta = self.params.fiber_damping
+        fmax = self.fmax
+        fl, fv, fpe = m["fl"], m["fv"], m["fpe"]
+        dA_dw = fmax * (dcos_dw * fl * fv + cos * m["dfl"] * dln_dw * fv + cos * fl * m["dfv"] * dvn_dw)
+        dA_dv = fmax * cos * fl * m["dfv"] * dvn_dv
+        ps = self.passive_scale
+        dP_dw = fmax * (dcos_dw * (ps * fpe + beta * m["vn"]) + cos * (ps * m["dfpe"] * dln_dw + beta * dvn_dw))
+        dP_dv = fmax * cos * beta * dvn_dv
+        return dA_dw, dA_dv, dP_dw, dP_dv
+
+    def allocation_problem(self, m, demand):
+        G = m["R"].T * m["active"]
+        b = demand - m["R"].T @ m["passive"]
+        return G, b
+
+    def forces(self, a, m):
+        return m["active"] * a + m["passive"]
+
+    # -- component interface ---------------------------------------------------------------
+    def evaluate(self, t, a, u):
+        m = self.mechanics(u[_Q], u[_V], derivative=False)
+        G, b = self.allocation_problem(m, u[_DEMAND])
+        e = self.rule.solve(G, b)[0]
+        rate = curves.activation_rate(e, a, *self._act)[0]
+        return rate, {"muscles.torque": m["R"].T @ self.forces(a, m)}
+
+    def partials(self, t, a, u) -> Partials:
+        q, v, demand = u[_Q], u[_V], u[_DEMAND]
+        m = self.mechanics(q, v)
+        R = m["R"]
+        dR = self.geometry.moment_arm_derivatives(q)                   # n × 3(j) × 3(k)
+        dA_dw, dA_dv, dP_dw, dP_dv = self._mechanics_partials(m)
+        # directions: θ_k (k = 0..2), ω_k (k = 3..5); dw/dθ_k = −R_k, d(dL/dt)/dθ_k = −Σ_j ∂R_j/∂θ_k ω_j
+        dw = np.concatenate([-R, np.zeros_like(R)], axis=1)             # n × 6
+        dvmt = np.concatenate([-np.einsum("ijk,j->ik", dR, v), -R], axis=1)
+        dA = dA_dw[:, None] * dw + dA_dv[:, None] * dvmt               # n × 6
+        dP = dP_dw[:, None] * dw + dP_dv[:, None] * dvmt
+        dRk = np.concatenate([np.transpose(dR, (2, 0, 1)), np.zeros((3,) + R.shape)])  # 6 × n × 3
+        active, passive = m["active"], m["passive"]
+        G, b = self.allocation_problem(m, demand)
+        e, free, upper, lam = self.rule.solve(G, b)
+        # G = Rᵀ diag(A), b = τ_d − Rᵀ P
+        dG = np.einsum("pij,i->pji", dRk, active) + np.einsum("ij,ip->pji", R, dA)
+        db = -(np.einsum("pij,i->pj", dRk, passive) + np.einsum("ij,ip->pj", R, dP))
+        de = self.rule.partials(G, b, e, free, upper, lam, dG, db)     # n × 6
+        de_dd = self.rule.demand_partials(G, free)                    # n × 3
+        _, ra_e, ra_a = curves.activation_rate(e, a, *self._act)
+        F = self.forces(a, m)
+        dF = dA * a[:, None] + dP                                     # n × 6
+        dtau = np.einsum("pij,i->jp", dRk, F) + R.T @ dF              # 3 × 6
+        return Partials(
+            dx_dx=np.diag(ra_a),
+            dx_du={_DEMAND: ra_e[:, None] * de_dd, _Q: ra_e[:, None] * de[:, :3],
+                   _V: ra_e[:, None] * de[:, 3:]},
+            dy_dx={"muscles.torque": R.T * active},
+            dy_du={"muscles.torque": {_Q: dtau[:, :3], _V: dtau[:, 3:]}})
+
+    # -- start and records -------------------------------------------------------------------
+    def check_posture(self, q) -> None:
+        """Refuse a tendon slack length the musculotendon cannot hold at posture ``q``."""
+        L = self.geometry.length(q)
+        for name, length, slack in zip(self.names, L, self.slack):
+            if length <= slack:
+                raise ParameterError(
+                    f"model_a.muscles.tendon_slack_length[{name}] = {slack:g} m must be < the "
+                    f"musculotendon length {length:.4f} m at the initial posture (rigid tendon)")
+
+    def initial_state(self, q, v, demand) -> np.ndarray:
+        """Activations at rest: the excitations the rule gives for the static demand."""
+        self.check_posture(q)
+        m = self.mechanics(q, v)
+        return self.rule.solve(*self.allocation_problem(m, demand))[0].copy()
+
+    def record(self, a, q, v, demand) -> dict[str, np.ndarray]:
+        """Per-muscle signals of one sample (SI units) and the torque shortfall (N m)."""
+        m = self.mechanics(q, v)
+        G, b = self.allocation_problem(m, demand)
+        e = self.rule.solve(G, b)[0]
+        F = self.forces(a, m)
+        return {"excitation": e, "activation": a, "fibre_length": m["lm"], "fibre_velocity": m["vm"],
+                "force": F, "torque": m["R"].T @ F, "shortfall": b - G @ e,
+                "capacity": m["active"] + m["passive"], "normalised_fibre_length": m["ln"]}
+
+
+__all__ = ["HillMuscles", "JOINTS"]
