@@ -12,7 +12,7 @@ import json
 import sys
 import time
 
-from .params import LINKS, METHODS, BodyParameters, ParameterError, SimulationConfig, with_seat
+from .params import LINKS, METHODS, MUSCLE_MODELS, BodyParameters, ParameterError, SimulationConfig, with_seat
 
 
 def _parse_value(text: str):
@@ -83,6 +83,8 @@ def config_from_args(args) -> SimulationConfig:
         config = config.replace(initial=dataclasses.replace(config.initial, ankle_deg=args.ankle_deg))
     if args.trajectory:
         config = config.replace(trajectory_csv=args.trajectory)
+    if getattr(args, "muscles", None):
+        config = config.replace(muscles=args.muscles)
     return config
 
 
@@ -130,6 +132,8 @@ def build_parser() -> argparse.ArgumentParser:
                      help="start from these parameters (a JSON file, or a run's summary.json to repeat it)")
     sim.add_argument("--set", action="append", metavar="PATH=VALUE",
                      help="override any parameter, e.g. model_a.pid.kp='(5e4,4e4,3e4)' or body.hat.mass=50")
+    sim.add_argument("--muscles", choices=MUSCLE_MODELS, default=None,
+                     help="what turns the PID torque into joint torque (default none: the PID torque)")
     sim.set_defaults(func=_simulate)
     try:
         from .viz.cli import register
@@ -137,6 +141,8 @@ def build_parser() -> argparse.ArgumentParser:
         register = None
     if register is not None:
         register(sub)
+    from .compare import register as register_compare
+    register_compare(sub)
     return parser
 
 

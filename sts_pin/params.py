@@ -347,8 +347,12 @@ class AlternateHillParameters:
     """Gain of the GTO tension error fed back to the contractile effort, dimensionless
     (0: the sensory signals are recorded only; the thesis's "message to the brain")."""
     spindle_feedback_gain: float = 0.0
-    """Gain of the spindle stretch signal (q40/C_sp, N) fed back to the contractile effort,
+    """Gain of the spindle signal (q42/C_sr, N) fed back to the contractile effort,
     dimensionless (0: recorded only)."""
+    damper: str = "contractile"
+    """Reading of eq 6's ``(p22/m − 1/B)``: ``contractile`` (B resists the contractile
+    element's velocity, eq 5) or ``series`` (B across the series spring; unstable under
+    Table 6's PID). docs/MUSCLES.md."""
 
     def __post_init__(self) -> None:
         p = "model_a.alternate_hill"
@@ -358,6 +362,8 @@ class AlternateHillParameters:
         _per_joint(f"{p}.moment_arm", self.moment_arm, _positive)
         _finite(f"{p}.gto_feedback_gain", self.gto_feedback_gain)
         _finite(f"{p}.spindle_feedback_gain", self.spindle_feedback_gain)
+        if self.damper not in ("contractile", "series"):
+            raise ParameterError(f"{p}.damper must be contractile or series, got {self.damper!r}")
 
 
 @dataclass(frozen=True)

@@ -52,6 +52,8 @@ class Result:
     cushion_v: np.ndarray
     """Cushion deformation of model-V as a fraction of its maximum, (N, 3)."""
     cushion_a: np.ndarray
+    muscles: dict | None = None
+    """Per-muscle time series ({signal: N × n_muscles}, see sts_pin.muscles.records), or None."""
     summary: dict = field(default_factory=dict)
 
     def state(self, label: str) -> np.ndarray:
@@ -78,7 +80,11 @@ class Result:
                "com_a_vx": self.com_a_vel[:, 0], "com_a_vy": self.com_a_vel[:, 1],
                "seat_fy": self.seat_force, "grf_x": self.grf[:, 0], "grf_y": self.grf[:, 1],
                "cop_x": self.cop_x}
-        return Tables(angles=angles, torques=torques, com=com, summary=self.summary)
+        muscles = None
+        if self.muscles is not None:
+            from .muscles.records import muscle_table
+            muscles = muscle_table(self.muscles, self.time)[1]
+        return Tables(angles=angles, torques=torques, com=com, summary=self.summary, muscles=muscles)
 
     def write(self, directory: str | Path) -> Path:
         """Write the CSVs, ``summary.json`` and the OpenSim files into ``directory``.
@@ -95,6 +101,9 @@ class Result:
         try:
             for key, (name, columns) in FILES.items():
                 write_csv(tmp / name, columns, getattr(tables, key))
+            if self.muscles is not None:
+                from .muscles.records import muscle_table
+                write_csv(tmp / "muscles.csv", *muscle_table(self.muscles, self.time))
             opensim.write_mot(tmp / "motion.mot", tables)
             opensim.write_sto(tmp / "moments.sto", tables)
             (tmp / "summary.json").write_text(json.dumps(_jsonable(self.summary), indent=2) + "\n")
@@ -128,6 +137,7 @@ def _jsonable(obj):
 
 def label(system, init, sol, stats: dict, config) -> "Result":
     """The labelled :class:`Result` of a solve: derived torques, forces and the summary."""
+    from .muscles.records import record_muscles
     from .summary import UNLOADED_FORCE, build_summary
 
     t = sol.t
@@ -145,10 +155,11 @@ def label(system, init, sol, stats: dict, config) -> "Result":
         com_v[k] = mv.body.com(qv[k])
         c_a, J_a = ma.body.com_jacobian(qa[k])
         com_a[k], com_a_vel[k] = c_a, J_a @ va[k]
-        tau_pid[k] = pid.output(z[k], qv[k], vv[k], qa[k], va[k])
-        tau_net[k] = ma.net_torque(qa[k], va[k], tau_pid[k])
+        sig = system.signals(float(t[k]), X[k])
+        tau_pid[k], tau_drive = sig["model_a.pid.torque"], sig[system.torque_signal]
+        tau_net[k] = ma.net_torque(qa[k], va[k], tau_drive)
         seat_force[k] = ma.seat_force(qa[k], va[k])[0]
-        acc = ma.acceleration(qa[k], va[k], tau_pid[k])
+        acc = ma.acceleration(qa[k], va[k], tau_drive)
         grf[k], moment[k] = ma.body.ground_reaction(qa[k], va[k], acc, seat_force[k])
     loaded = grf[:, 1] >= UNLOADED_FORCE
     cop_x = np.where(loaded, moment / np.where(loaded, grf[:, 1], 1.0), np.nan)
@@ -158,6 +169,7 @@ def label(system, init, sol, stats: dict, config) -> "Result":
         angles_v=qv, angles_a=qa, rates_v=vv, rates_a=va, tau_pid=tau_pid, tau_net=tau_net,
         power_pid=tau_pid * va, power_net=tau_net * va, comb=comb, com_v=com_v, com_a=com_a,
         com_a_vel=com_a_vel, seat_force=seat_force, grf=grf, cop_x=cop_x,
-        cushion_v=mv.cushion.fraction(qv), cushion_a=ma.cushion.fraction(qa))
+        cushion_v=mv.cushion.fraction(qv), cushion_a=ma.cushion.fraction(qa),
+        muscles=record_muscles(system, t, X, tau_pid))
     result.summary = build_summary(result, init, stats, config, heel, loaded)
     return result

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .muscles.records import muscle_summary
 from .params import JOINTS, SimulationConfig
 
 UNLOADED_FORCE = 1.0
@@ -54,6 +55,7 @@ def build_summary(r, init, stats, config: SimulationConfig, heel: float, loaded)
         "seat": {"enabled": config.model_a.seat.enabled, "height_m": init.seat_height,
                  "x_m": init.hip_x},
         "foot": {"toe_x_m": 0.0, "ankle_x_m": config.body.link("foot").length, "heel_x_m": heel},
+        "muscles": muscle_summary(r.muscles, t),
         "solver": stats,
         "parameters": config.to_dict(),
     }

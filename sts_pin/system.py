@@ -110,6 +110,11 @@ class System:
         return self._by_name["comb"].trajectory
 
     @property
+    def torque_signal(self) -> str:
+        """The signal that drives model-A's joints (PID torque, or the muscles' torque)."""
+        return self._by_name["model_a"].torque_input
+
+    @property
     def muscles(self):
         return self._by_name.get("muscles")
 

@@ -12,6 +12,10 @@ Column names and units are those of the CSV files (thesis convention, DESIGN.md 
   ``com_a_vx, com_a_vy`` (m/s), ``seat_fy, grf_x, grf_y`` (N), ``cop_x`` (m; NaN while the foot
   is unloaded).
 - ``summary.json``: events, peaks, solver statistics and every parameter used.
+- ``muscles.csv`` (runs with ``--muscles``): ``time``, then per muscle (``hill``)
+  ``<name>_excitation, _activation, _fibre_length, _fibre_velocity, _force`` and per joint
+  ``<joint>_shortfall``, or per joint unit (``alternate-hill``) its forces, GTO and spindle
+  signals (:mod:`sts_pin.muscles.records`).
 """
 from __future__ import annotations
 
@@ -41,6 +45,8 @@ class Tables:
     torques: dict[str, np.ndarray]
     com: dict[str, np.ndarray]
     summary: dict
+    muscles: dict[str, np.ndarray] | None = None
+    """``muscles.csv`` columns (runs with muscles; sts_pin.muscles.records), else None."""
 
     @property
     def time(self) -> np.ndarray:
@@ -68,4 +74,9 @@ def load_tables(directory: str | Path) -> Tables:
         raise FileNotFoundError(f"{directory}: not an sts-pin output folder (no summary.json)")
     parts = {key: read_csv(directory / name, cols) for key, (name, cols) in FILES.items()}
     summary = json.loads((directory / "summary.json").read_text())
-    return Tables(summary=summary, **parts)
+    muscles = None
+    if (directory / "muscles.csv").is_file():
+        with open(directory / "muscles.csv") as f:
+            header = f.readline().strip().split(",")
+        muscles = read_csv(directory / "muscles.csv", header)
+    return Tables(summary=summary, muscles=muscles, **parts)

@@ -346,4 +346,5 @@ def plot_all(source: Any, out_dir: str | PathLike | None = None, *, dpi: int = 1
     paths: list[Path] = []
     for name in FIGURES:
         paths += _save(builders[name](), out, name, dpi)
-    return paths
+    from .muscle_plots import muscle_figures
+    return paths + muscle_figures(source, out, dpi)

@@ -1,0 +1,220 @@
+"""``sts-pin compare --out DIR``: the muscles-on/off comparison against thesis Table 7 (§6.3).
+
+Runs the default sit-to-stand, and the feasible motion (``examples/feasible.json``) where it
+exists, each with ``--muscles none``, ``alternate-hill`` and ``hill``, and writes
+``table7.csv``, ``table7.md`` and ``figures/torque_profiles.png`` (and ``.svg``). Every column is
+the net joint torque of model-A (eq 29-31). For one motion the net torque is fixed by inverse
+dynamics whatever drives the joints, so columns can only differ through the motion: the table
+gives the largest joint-angle difference from the muscle-less run beside it.
+"""
+from __future__ import annotations
+
+import csv
+import dataclasses
+import os
+import shutil
+import tempfile
+import time as _time
+from pathlib import Path
+
+import numpy as np
+
+from .params import JOINTS, MUSCLE_MODELS, ParameterError, SimulationConfig
+
+TABLE7 = (
+    # (joint, row, sign of the peak, thesis value N m, thesis time s or None, thesis text)
+    ("ankle", "dorsiflexion", +1, 38.0, 1.53, "38 N m at 1.53 s"),
+    ("ankle", "plantarflexion", -1, -22.0, 1.8, "-22 N m at 1.8 s"),
+    ("knee", "extension", +1, 75.0, 2.35, "75 N m at 2.35 s"),
+    ("knee", "flexion", -1, None, None, "gradually settles to 0"),
+    ("hip", "flexion", +1, 17.0, 1.8, "17 N m at 1.8 s"),
+    ("hip", "extension", -1, -91.0, 2.5, "-91 N m at 2.5 s"),
+)
+"""Thesis Table 7 ("torque profiles obtained"), positive = dorsiflexion/extension/flexion."""
+
+
+def default_feasible() -> Path | None:
+    for base in (Path.cwd(), Path(__file__).resolve().parents[1]):
+        path = base / "examples" / "feasible.json"
+        if path.is_file():
+            return path
+    return None
+
+
+def motions(feasible: Path | None) -> list[tuple[str, SimulationConfig]]:
+    out = [("default", SimulationConfig())]
+    if feasible is not None:
+        from .cli import load_config
+        out.append(("feasible", load_config(str(feasible))))
+    return out
+
+
+def peak(time, tau, sign):
+    i = int(np.argmax(sign * tau))
+    return float(tau[i]), float(time[i])
+
+
+def run_all(feasible: Path | None, models=MUSCLE_MODELS, progress=print) -> list[dict]:
+    """One dict per (motion, model): the result or the failure."""
+    from .simulate import SimulationError, simulate
+
+    runs = []
+    plan = motions(feasible)
+    total = len(plan) * len(models)
+    k = 0
+    for motion, base in plan:
+        for model in models:
+            k += 1
+            config = base.replace(muscles=model)
+            start = _time.perf_counter()
+            entry = {"motion": motion, "model": model, "result": None, "error": None}
+            try:
+                entry["result"] = simulate(config)
+                s = entry["result"].summary
+                progress(f"[{k}/{total}] {motion:8s} muscles={model:14s} done in "
+                         f"{_time.perf_counter() - start:6.1f} s; max |COM-A - COMB| "
+                         f"{s['max_com_tracking_error_m'] * 1e3:.1f} mm")
+            except SimulationError as exc:
+                entry["error"] = str(exc)
+                entry["fail_time"] = exc.time
+                entry["before_failure"] = _before_failure(config, exc.time)
+                progress(f"[{k}/{total}] {motion:8s} muscles={model:14s} FAILED after "
+                         f"{_time.perf_counter() - start:6.1f} s: {exc}")
+            runs.append(entry)
+    return runs
+
+
+def _before_failure(config: SimulationConfig, t_fail: float):
+    """The run up to shortly before its failure (for the shortfall it reached), or None."""
+    from .simulate import SimulationError, simulate
+
+    t_end = round(max(config.solver.dt, t_fail - 0.1), 2)
+    try:
+        return simulate(config.replace(solver=dataclasses.replace(config.solver, t_end=t_end)))
+    except SimulationError:
+        return None
+
+
+def angle_difference(runs: list[dict]) -> dict[str, dict[str, float]]:
+    """Per motion and model: max |θ_A − θ_A(none)| over time and joints, deg."""
+    out = {}
+    for motion in dict.fromkeys(r["motion"] for r in runs):
+        ref = next((r["result"] for r in runs if r["motion"] == motion and r["model"] == "none"), None)
+        out[motion] = {}
+        for r in runs:
+            if r["motion"] != motion or r["result"] is None or ref is None:
+                continue
+            out[motion][r["model"]] = float(np.degrees(np.abs(r["result"].angles_a - ref.angles_a)).max())
+    return out
+
+
+def table_rows(runs: list[dict]):
+    """Header and rows of Table 7 with the thesis column first."""
+    header = ["joint", "torque", "thesis"] + [f"{r['motion']} / {r['model']}" for r in runs]
+    rows = []
+    for joint, row, sign, _, _, text in TABLE7:
+        j = JOINTS.index(joint)
+        cells = [joint, row, text]
+        for r in runs:
+            if r["result"] is None:
+                cells.append(f"failed at {r['fail_time']:.2f} s")
+                continue
+            value, t = peak(r["result"].time, r["result"].tau_net[:, j], sign)
+            cells.append(f"{value:.1f} N m at {t:.2f} s")
+        rows.append(cells)
+    return header, rows
+
+
+def write_outputs(runs: list[dict], directory: Path) -> None:
+    header, rows = table_rows(runs)
+    diffs = angle_difference(runs)
+    with open(directory / "table7.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["motion", "model", "joint", "torque", "thesis_N_m", "thesis_time_s", "peak_N_m",
+                    "peak_time_s", "max_angle_difference_from_none_deg", "error"])
+        for r in runs:
+            for joint, row, sign, tv, tt, _ in TABLE7:
+                if r["result"] is None:
+                    w.writerow([r["motion"], r["model"], joint, row, tv, tt, "", "", "", r["error"]])
+                    continue
+                value, t = peak(r["result"].time, r["result"].tau_net[:, JOINTS.index(joint)], sign)
+                w.writerow([r["motion"], r["model"], joint, row, tv, tt, f"{value:.10g}", f"{t:.10g}",
+                            f"{diffs[r['motion']].get(r['model'], float('nan')):.10g}", ""])
+    lines = ["# Table 7: peak net joint torques, thesis and this model", "",
+             "Every column is model-A's **net joint torque** (eq 29-31: the drive, PID or muscles, "
+             "minus physiological damping plus the cushions), N m; positive is ankle dorsiflexion, "
+             "knee extension, hip flexion. Model columns are `motion / muscles`. The thesis column is "
+             "its Table 7 (\"torque profiles obtained\", with its alternate Hill muscles).", "",
+             "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(cells) + " |" for cells in rows]
+    lines += ["", "Largest joint-angle difference from the muscle-less run of the same motion "
+              "(max over time and joints of |θ_A − θ_A(none)|): for one motion the net torque is "
+              "fixed by inverse dynamics, so torque differences come only from these:", ""]
+    for motion, d in diffs.items():
+        lines.append(f"- {motion}: " + ", ".join(f"{m} {v:.3f}°" for m, v in d.items()))
+    failed = [r for r in runs if r["result"] is None]
+    if failed:
+        lines += ["", "Failed runs:", ""]
+        for r in failed:
+            lines.append(f"- {r['motion']} / {r['model']}: {r['error']}")
+            before = r.get("before_failure")
+            short = (before.summary.get("muscles") or {}).get("shortfall") if before is not None else None
+            if short:
+                parts = []
+                for joint in JOINTS:
+                    s = short[joint]
+                    if s["intervals"]:
+                        parts.append(f"{joint} from {s['intervals'][0][0]:.2f} s, up to "
+                                     f"{s['peak_N_m']:.0f} N m at {s['peak_time']:.2f} s")
+                if parts:
+                    lines.append(f"  - before it, the muscles fell short of the PID demand: "
+                                 + "; ".join(parts))
+    for r in runs:
+        if r["result"] is None or r["model"] != "hill":
+            continue
+        short = r["result"].summary["muscles"]["shortfall"]
+        parts = [f"{j} up to {short[j]['peak_N_m']:.1f} N m at {short[j]['peak_time']:.2f} s"
+                 for j in JOINTS if short[j]["intervals"]]
+        lines += ["", f"{r['motion']} / hill shortfalls: " + ("; ".join(parts) if parts else "none")]
+    (directory / "table7.md").write_text("\n".join(lines) + "\n")
+    from .viz.muscle_plots import plot_torque_profiles
+    plot_torque_profiles(runs, directory / "figures")
+
+
+def _compare(args) -> int:
+    feasible = Path(args.feasible) if args.feasible else default_feasible()
+    if args.feasible and not feasible.is_file():
+        raise ParameterError(f"--feasible {args.feasible}: no such file")
+    out = Path(args.out)
+    models = tuple(m.strip() for m in args.muscles.split(",")) if args.muscles else MUSCLE_MODELS
+    for m in models:
+        if m not in MUSCLE_MODELS:
+            raise ParameterError(f"--muscles: unknown muscle model {m!r}; allowed: {', '.join(MUSCLE_MODELS)}")
+    runs = run_all(feasible, models)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
+    try:
+        write_outputs(runs, tmp)
+        out.mkdir(exist_ok=True)
+        for f in tmp.iterdir():
+            target = out / f.name
+            if target.is_dir():
+                shutil.rmtree(target)
+            os.replace(f, target)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    print(f"wrote {out}/table7.md, table7.csv, figures/torque_profiles.png")
+    return 0
+
+
+def register(sub) -> None:
+    p = sub.add_parser("compare", help="Table 7: default (and feasible) motion with each muscle model")
+    p.add_argument("--out", required=True, help="output folder")
+    p.add_argument("--feasible", metavar="JSON", default=None,
+                   help="parameters of the feasible motion (default: examples/feasible.json if present)")
+    p.add_argument("--muscles", default=None, metavar="LIST",
+                   help="comma-separated muscle models (default: none,alternate-hill,hill)")
+    p.set_defaults(func=_compare)
+
+
+__all__ = ["register", "run_all", "write_outputs", "TABLE7"]

@@ -1,0 +1,90 @@
+"""Muscle outputs of a run: the ``muscles.csv`` table and the ``summary.json["muscles"]`` block."""
+from __future__ import annotations
+
+import numpy as np
+
+from ..params import JOINTS
+
+HILL_COLUMNS = ("excitation", "activation", "fibre_length", "fibre_velocity", "force")
+"""Per-muscle columns of ``muscles.csv`` for ``hill``: excitation and activation (0-1), fibre
+length (m), fibre velocity (m/s, lengthening positive), tendon force (N)."""
+ALTERNATE_COLUMNS = ("contractile_effort", "ce_velocity", "series_force", "parallel_force", "force",
+                     "gto_force", "spindle_force", "spindle_stretch")
+"""Per-joint columns of ``muscles.csv`` for ``alternate-hill`` (eq 5-12): contractile effort Se
+(N), contractile-element velocity p22/m (m/s), series force q25/c_s, parallel force q31/c_p,
+total force (N), GTO force q27/c_gto, spindle force q42/c_sr, spindle stretch q40/c_sp (N)."""
+SHORTFALL_TOLERANCE = 0.5
+"""A torque demand missed by more than this (N m) counts as a shortfall."""
+
+
+def record_muscles(system, time: np.ndarray, states: np.ndarray, tau_pid: np.ndarray) -> dict | None:
+    """Per-muscle time series of a run (None without muscles): {signal: N × n_muscles}."""
+    mus = system.muscles
+    if mus is None:
+        return None
+    own = states[:, system.layout.slices[mus.name]]
+    q = system.state_signal(states.T, "model_a.q").T
+    v = system.state_signal(states.T, "model_a.v").T
+    rows = [mus.record(own[k], q[k], v[k], tau_pid[k]) for k in range(len(time))]
+    out = {key: np.array([r[key] for r in rows]) for key in rows[0]}
+    out["model"] = mus.model
+    out["names"] = tuple(mus.names)
+    return out
+
+
+def muscle_table(rec: dict, time: np.ndarray) -> tuple[list[str], dict[str, np.ndarray]]:
+    """Columns and data of ``muscles.csv``."""
+    kinds = HILL_COLUMNS if rec["model"] == "hill" else ALTERNATE_COLUMNS
+    columns, table = ["time"], {"time": time}
+    for i, name in enumerate(rec["names"]):
+        for kind in kinds:
+            col = f"{name}_{kind}"
+            columns.append(col)
+            table[col] = rec[kind][:, i]
+    if rec["model"] == "hill":
+        for j, joint in enumerate(JOINTS):
+            col = f"{joint}_shortfall"
+            columns.append(col)
+            table[col] = rec["shortfall"][:, j]
+    return columns, table
+
+
+def muscle_summary(rec: dict | None, time: np.ndarray) -> dict | None:
+    """Peak force (and activation) per muscle with times, and torque shortfalls."""
+    if rec is None:
+        return None
+    out = {"model": rec["model"], "per_muscle": {}}
+    for i, name in enumerate(rec["names"]):
+        f = rec["force"][:, i]
+        k = int(np.argmax(np.abs(f)))
+        entry = {"peak_force_N": float(f[k]), "peak_force_time": float(time[k])}
+        if rec["model"] == "hill":
+            a = rec["activation"][:, i]
+            ka = int(np.argmax(a))
+            entry.update(peak_activation=float(a[ka]), peak_activation_time=float(time[ka]),
+                         min_activation=float(a.min()))
+        else:
+            for key in ("gto_force", "spindle_force"):
+                s = rec[key][:, i]
+                ks = int(np.argmax(np.abs(s)))
+                entry[f"peak_{key}_N"] = float(s[ks])
+                entry[f"peak_{key}_time"] = float(time[ks])
+        out["per_muscle"][name] = entry
+    if rec["model"] == "hill":
+        out["shortfall"] = shortfalls(rec["shortfall"], time)
+    return out
+
+
+def shortfalls(short: np.ndarray, time: np.ndarray) -> dict:
+    """Per joint: intervals where |demand − muscle torque| > SHORTFALL_TOLERANCE, and the peak."""
+    from ..summary import intervals
+
+    out = {}
+    for j, joint in enumerate(JOINTS):
+        s = short[:, j]
+        k = int(np.argmax(np.abs(s)))
+        out[joint] = {"intervals": intervals(time, np.abs(s) > SHORTFALL_TOLERANCE),
+                      "peak_N_m": float(s[k]), "peak_time": float(time[k])}
+    out["note"] = ("demanded PID torque the muscles could not give (positive: more dorsiflexion / "
+                   "extension / flexion was asked for than they reach), N m")
+    return out
