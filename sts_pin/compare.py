@@ -120,7 +120,10 @@ def table_rows(runs: list[dict]):
                 cells.append(f"failed at {r['fail_time']:.2f} s")
                 continue
             value, t = peak(r["result"].time, r["result"].tau_net[:, j], sign)
-            cells.append(f"{value:.1f} N m at {t:.2f} s")
+            if sign * value > 0:
+                cells.append(f"{value:.1f} N m at {t:.2f} s")
+            else:
+                cells.append(f"none (closest {value:.1f} N m at {t:.2f} s)")
         rows.append(cells)
     return header, rows
 

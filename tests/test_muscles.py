@@ -1,0 +1,420 @@
+"""Muscles: De Groote 2016 curves, activation dynamics, eq 5-12, geometry fits, excitation rule,
+runs with muscles, bad input."""
+import csv
+import dataclasses
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+import sts_pin
+from sts_pin.muscles import curves
+from sts_pin.muscles.alternate_hill import AlternateHill
+from sts_pin.muscles.geometry import MuscleGeometry, load_geometry_data
+from sts_pin.muscles.hill import HillMuscles
+from sts_pin.params import (JOINTS, MUSCLES, AlternateHillParameters, HillMuscleParameters,
+                            ParameterError, SimulationConfig)
+
+from conftest import fd_jacobian
+
+REFERENCE = Path(__file__).parent / "reference" / "muscle_geometry_check.csv"
+
+
+# -- curves at published points -------------------------------------------------------------
+
+def test_active_force_length_peaks_near_one_at_optimal_length():
+    f, df = curves.active_force_length(np.array([1.0]))
+    assert f[0] == pytest.approx(1.0, abs=2e-3)
+    # the curve's maximum is at about l̃ = 1
+    grid = np.linspace(0.5, 1.5, 2001)
+    assert grid[np.argmax(curves.active_force_length(grid)[0])] == pytest.approx(1.0, abs=0.03)
+    # low at the bounds of Moco's fibre length range
+    assert curves.active_force_length(np.array([0.2, 1.8]))[0].max() < 0.05
+
+
+def test_force_velocity_published_points():
+    f, _ = curves.force_velocity(np.array([0.0, -1.0, 1.0]))
+    assert f[0] == pytest.approx(1.0, abs=1e-4)          # isometric
+    assert f[1] == pytest.approx(0.0, abs=1e-3)          # maximum shortening velocity
+    assert 1.7 < f[2] < 1.9                              # eccentric plateau ≈ 1.8
+
+
+def test_passive_and_tendon_curves_published_points():
+    fpe, _ = curves.passive_force_length(np.array([0.2, 1.0 + curves.E0_PE]))
+    assert fpe[0] == pytest.approx(0.0, abs=1e-12) and fpe[1] == pytest.approx(1.0)
+    ft, _ = curves.tendon_force_length(np.array([1.0, 1.049]))
+    assert ft[0] == pytest.approx(0.0, abs=1e-12)        # slack
+    assert ft[1] == pytest.approx(1.0, rel=1e-12)        # Moco's refit: 4.9 % strain at F_max
+    assert curves.tendon_length_for_force(np.array([1.0]))[0] == pytest.approx(1.049)
+
+
+@pytest.mark.parametrize("fn,grid", [
+    (curves.active_force_length, np.linspace(0.3, 1.7, 15)),
+    (curves.passive_force_length, np.linspace(0.3, 1.7, 15)),
+    (curves.force_velocity, np.linspace(-0.9, 0.9, 15)),
+    (curves.tendon_force_length, np.linspace(0.99, 1.06, 15)),
+])
+def test_curve_derivatives_match_finite_differences(fn, grid):
+    h = 1e-6
+    _, d = fn(grid)
+    fd = (fn(grid + h)[0] - fn(grid - h)[0]) / (2 * h)
+    np.testing.assert_allclose(d, fd, rtol=1e-6, atol=1e-8)
+
+
+def test_isometric_force_at_full_activation_is_max_force_times_cos_pennation():
+    """A muscle placed at its optimal fibre length: F_active = F_max cos α₀ (f_L(1) f_V(0))."""
+    q = np.radians([90.0, -40.0, 60.0])
+    base = HillMuscleParameters()
+    L = MuscleGeometry(MUSCLES).length(q)
+    lopt = np.array(base.optimal_fiber_length)
+    alpha = np.array(base.pennation_angle_at_optimal)
+    slack = tuple(L - lopt * np.cos(alpha))
+    mus = HillMuscles(dataclasses.replace(base, tendon_slack_length=slack, passive_force_scale=0.0,
+                                          fiber_damping=0.0))
+    m = mus.mechanics(q, np.zeros(3))
+    np.testing.assert_allclose(m["ln"], 1.0, rtol=1e-12)
+    np.testing.assert_allclose(m["cos"], np.cos(alpha), rtol=1e-12)
+    force = mus.forces(np.ones(9), m)
+    fl1 = curves.active_force_length(np.array([1.0]))[0][0]
+    fv0 = curves.force_velocity(np.array([0.0]))[0][0]
+    np.testing.assert_allclose(force, np.array(base.max_isometric_force) * np.cos(alpha) * fl1 * fv0, rtol=1e-12)
+    np.testing.assert_allclose(force / (np.array(base.max_isometric_force) * np.cos(alpha)), 1.0, atol=2e-3)
+
+
+# -- activation dynamics -------------------------------------------------------------------------
+
+def test_activation_rate_at_hand_computed_points():
+    ta, td, b = 0.015, 0.060, 10.0
+    rate = curves.activation_rate(np.array([1.0, 0.0, 0.3]), np.array([0.0, 1.0, 0.3]), ta, td, b)[0]
+    f = 0.5 * math.tanh(10.0)
+    assert rate[0] == pytest.approx(((f + 0.5) / (ta * 0.5) + (0.5 - f) * 0.5 / td) * 1.0)
+    assert rate[0] == pytest.approx(1 / (0.5 * ta), rel=1e-6)          # 133.3 /s
+    assert rate[1] == pytest.approx(-2.0 / td, rel=1e-6)                # −33.3 /s
+    assert rate[2] == 0.0
+
+
+def test_activation_rate_partials():
+    e, a = np.array([0.8, 0.1, 0.52]), np.array([0.3, 0.6, 0.5])
+    _, d_e, d_a = curves.activation_rate(e, a, 0.015, 0.06, 10.0)
+    h = 1e-7
+    fd_e = (curves.activation_rate(e + h, a, 0.015, 0.06, 10.0)[0] - curves.activation_rate(e - h, a, 0.015, 0.06, 10.0)[0]) / (2 * h)
+    fd_a = (curves.activation_rate(e, a + h, 0.015, 0.06, 10.0)[0] - curves.activation_rate(e, a - h, 0.015, 0.06, 10.0)[0]) / (2 * h)
+    np.testing.assert_allclose(d_e, fd_e, rtol=1e-6)
+    np.testing.assert_allclose(d_a, fd_a, rtol=1e-6)
+
+
+def test_activation_follows_its_time_constants():
+    """Step up: ȧ ≈ (1 − a)/(τa(½ + 3a/2)) gives t(a) = τa(−3a/2 − 2 ln(1 − a)); step down:
+    ȧ ≈ −a(½ + 3a/2)/τd gives t(a) = 2 τd ln((½ + 3a/2)/(2a)) ... from a = 1."""
+    ta, td = 0.015, 0.060
+
+    def rise(t, a):
+        return curves.activation_rate(np.ones(1), a, ta, td, 10.0)[0]
+
+    def fall(t, a):
+        return curves.activation_rate(np.zeros(1), a, ta, td, 10.0)[0]
+
+    up = solve_ivp(rise, (0, 0.2), [0.0], dense_output=True, rtol=1e-10, atol=1e-12)
+    t_half_up = ta * (-0.75 + 2 * math.log(2.0))                    # 9.54 ms
+    assert up.sol(t_half_up)[0] == pytest.approx(0.5, abs=2e-3)
+    down = solve_ivp(fall, (0, 0.5), [1.0], dense_output=True, rtol=1e-10, atol=1e-12)
+    t_half_down = 2 * td * (math.log(0.5) - math.log(0.5 / 1.25))  # 26.8 ms
+    assert down.sol(t_half_down)[0] == pytest.approx(0.5, abs=2e-3)
+    assert t_half_down > 2 * t_half_up                               # deactivation is slower
+
+
+# -- the alternate Hill model (eq 5-12) --------------------------------------------------------
+
+@pytest.mark.parametrize("damper", ["contractile", "series"])
+def test_alternate_hill_matches_eq_5_to_12_by_hand(damper):
+    p = AlternateHillParameters(damper=damper, disturbance=3.0, gto_feedback_gain=0.2,
+                                spindle_feedback_gain=0.1, moment_arm=(0.04, 0.05, 0.06))
+    unit = AlternateHill(p)
+    rng = np.random.default_rng(5)
+    x = rng.normal(size=len(unit.state_labels)) * np.repeat([1e-4, 1e-3, 0.1, 1e-3, 1e-2, 1e-3, 1e-2], 3)
+    tau, omega = np.array([20.0, -35.0, 50.0]), np.array([0.3, -0.2, 0.5])
+    dx, y = unit.evaluate(0.0, x, {"model_a.pid.torque": tau, "model_a.v": omega})
+    get = lambda name: x[unit.state_labels.index(name)]
+    dget = lambda name: dx[unit.state_labels.index(name)]
+    for j, joint in enumerate(JOINTS):
+        r = p.moment_arm[j]
+        p22, q25, q27, q31 = (get(f"{s}[{joint}]") for s in ("p22", "q25", "q27", "q31"))
+        q40, q42, p43 = (get(f"{s}[{joint}]") for s in ("q40", "q42", "p43"))
+        es, gto, spindle = q25 / p.c_s, q27 / p.c_gto, q42 / p.c_sr
+        se = (tau[j] + 0.2 * (tau[j] - r * gto) + 0.1 * r * spindle) / r
+        v = r * omega[j]
+        if damper == "contractile":
+            dp22 = se - p.b * p22 / p.m - es
+            dq25 = p22 / p.m - (es - gto) / p.b_gto - v
+        else:
+            dp22 = se - es
+            dq25 = p22 / p.m - es / p.b - (es - gto) / p.b_gto - v
+        drive = 3.0 + es - gto - q31 / p.c_p
+        common = (drive - q40 / p.c_sp - q42 / p.c_sr) / p.r_sp
+        expect = {"p22": dp22, "q25": dq25, "q27": (es - gto) / p.b_gto, "q31": -v,
+                  "q40": common, "q42": common - p43 / p.m_2, "p43": q42 / p.c_sr}
+        for s, value in expect.items():
+            assert dget(f"{s}[{joint}]") == pytest.approx(value, rel=1e-10, abs=1e-9), (joint, s)
+        assert y["muscles.torque"][j] == pytest.approx(r * (es + q31 / p.c_p), rel=1e-12)
+
+
+def test_alternate_hill_rest_state_holds_the_demand():
+    unit = AlternateHill(AlternateHillParameters())
+    tau = np.array([12.0, -40.0, -51.0])
+    x = unit.initial_state(np.zeros(3), np.zeros(3), tau)
+    dx, y = unit.evaluate(0.0, x, {"model_a.pid.torque": tau, "model_a.v": np.zeros(3)})
+    assert np.abs(dx).max() < 1e-9
+    np.testing.assert_allclose(y["muscles.torque"], tau, rtol=1e-12)
+
+
+# -- geometry ------------------------------------------------------------------------------------
+
+def _reference_rows():
+    with open(REFERENCE) as f:
+        return list(csv.DictReader(f))
+
+
+# per-muscle moment-arm tolerance, m: med_gas's OpenSim length has a kink near full knee
+# extension (its condyle wrap engages), which the polynomial smooths
+MOMENT_ARM_TOL = {m: 1.5e-3 for m in MUSCLES} | {"med_gas": 1.0e-2}
+
+
+def test_length_fits_reproduce_opensim_at_held_out_postures():
+    geom = MuscleGeometry(MUSCLES)
+    rows = _reference_rows()
+    assert {r["muscle"] for r in rows} == set(MUSCLES) and len(rows) >= 9 * 10
+    for r in rows:
+        i = MUSCLES.index(r["muscle"])
+        theta = np.array([float(r[f"theta_{j}"]) for j in JOINTS])
+        L, R = geom.length_and_moment_arms(theta)
+        assert L[i] == pytest.approx(float(r["length"]), abs=1e-3), r["muscle"]
+        for k, j in enumerate(JOINTS):
+            assert R[i, k] == pytest.approx(float(r[f"dldtheta_{j}"]), abs=MOMENT_ARM_TOL[r["muscle"]]), (r["muscle"], j)
+            assert R[i, k] == pytest.approx(float(r[f"r_{j}"]), abs=MOMENT_ARM_TOL[r["muscle"]] + 1.5e-3)
+
+
+def test_moment_arm_is_minus_the_length_slope_of_the_fit():
+    geom = MuscleGeometry(MUSCLES)
+    q = np.radians([85.0, -60.0, 80.0])
+    _, R = geom.length_and_moment_arms(q)
+    np.testing.assert_allclose(R, -fd_jacobian(geom.length, q, h=1e-6), atol=1e-9)
+    dR = geom.moment_arm_derivatives(q)
+    fd = fd_jacobian(lambda th: geom.length_and_moment_arms(th)[1], q, h=1e-6)
+    np.testing.assert_allclose(dR, fd, atol=1e-8)
+
+
+def test_coordinate_mapping_signs_at_the_opensim_default_pose():
+    """The issue's OpenSim 4.6 moment arms at hip_flexion_r = knee_angle_r = ankle_angle_r = 0,
+    i.e. θ = (90°, 0, 0), in the thesis convention (hip_flexion_r = −θ_hip,
+    ankle_angle_r = 90° − θ_ankle): extensors negative at the hip, plantarflexors negative."""
+    geom = MuscleGeometry(MUSCLES)
+    _, R = geom.length_and_moment_arms(np.radians([90.0, 0.0, 0.0]))
+    r = lambda m, j: R[MUSCLES.index(m), JOINTS.index(j)]
+    assert r("glut_max2", "hip") == pytest.approx(-0.063, abs=2e-3)
+    assert r("psoas", "hip") == pytest.approx(0.035, abs=2e-3)
+    assert r("soleus", "ankle") == pytest.approx(-0.042, abs=2e-3)
+    assert r("tib_ant", "ankle") == pytest.approx(0.044, abs=2e-3)
+    assert r("vas_int", "knee") == pytest.approx(0.045, abs=2e-3)
+    # biarticulars act at both joints; monoarticulars at one
+    spans = {m: {j for k, j in enumerate(JOINTS) if geom.spans[i, k]} for i, m in enumerate(MUSCLES)}
+    assert spans["rect_fem"] == spans["semimem"] == {"knee", "hip"}
+    assert spans["med_gas"] == {"ankle", "knee"}
+    assert spans["soleus"] == {"ankle"} and spans["vas_int"] == {"knee"}
+
+
+def test_default_parameters_are_the_osim_values():
+    data = load_geometry_data()["muscles"]
+    p = HillMuscleParameters()
+    for k, m in enumerate(p.names):
+        osim = data[m]["osim"]
+        for field in ("max_isometric_force", "optimal_fiber_length", "tendon_slack_length",
+                      "pennation_angle_at_optimal"):
+            assert getattr(p, field)[k] == pytest.approx(osim[field], rel=1e-8), (m, field)
+
+
+# -- excitation rule ----------------------------------------------------------------------------
+
+@pytest.mark.parametrize("demand", [(0.0, 0.0, -51.0), (60.0, 90.0, -40.0), (-80.0, -20.0, -10.0)])
+def test_static_posture_muscle_torques_give_the_demanded_torques(demand):
+    mus = HillMuscles(HillMuscleParameters())
+    q = np.radians([88.0, -60.0, 80.0])
+    demand = np.array(demand)
+    a = mus.initial_state(q, np.zeros(3), demand)
+    assert a.min() >= 0.0 and a.max() <= 1.0
+    rec = mus.record(a, q, np.zeros(3), demand)
+    np.testing.assert_allclose(rec["torque"], demand, atol=1e-4)
+    assert np.abs(rec["shortfall"]).max() < 1e-4
+    # the least squared excitations: no agonist-antagonist co-contraction at a single joint
+    ank = [MUSCLES.index(m) for m in ("soleus", "tib_ant")]
+    assert min(a[ank]) == 0.0
+
+
+def test_excitation_rule_reports_a_demand_beyond_the_muscles():
+    mus = HillMuscles(HillMuscleParameters())
+    q = np.radians([88.0, -60.0, 80.0])
+    demand = np.array([500.0, 0.0, 0.0])         # dorsiflexion far beyond tib_ant
+    a = mus.initial_state(q, np.zeros(3), demand)
+    rec = mus.record(a, q, np.zeros(3), demand)
+    assert a[MUSCLES.index("tib_ant")] == 1.0
+    assert rec["shortfall"][0] > 350.0
+    assert rec["torque"][0] + rec["shortfall"][0] == pytest.approx(500.0, abs=1e-3)
+
+
+def test_excitation_rule_is_the_box_qp_optimum():
+    """Against scipy's bounded least squares on the same regularised problem."""
+    from scipy.optimize import lsq_linear
+    mus = HillMuscles(HillMuscleParameters())
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        q = np.radians([rng.uniform(75, 100), rng.uniform(-100, -5), rng.uniform(0, 110)])
+        demand = rng.normal(scale=80.0, size=3)
+        m = mus.mechanics(q, rng.normal(scale=0.5, size=3))
+        G, b = mus.allocation_problem(m, demand)
+        e = mus.rule.solve(G, b)[0]
+        eps = mus.rule.eps
+        A = np.vstack([G, math.sqrt(eps) * np.eye(9)])
+        ref = lsq_linear(A, np.concatenate([b, np.zeros(9)]), bounds=(0, 1), tol=1e-14, method="bvls").x
+        cost = lambda x: np.sum((G @ x - b) ** 2) + eps * np.sum(x ** 2)
+        assert cost(e) <= cost(ref) + 1e-8
+        np.testing.assert_allclose(e, ref, atol=1e-5)
+
+
+# -- runs with muscles -----------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def alternate_run():
+    return sts_pin.simulate(SimulationConfig(muscles="alternate-hill"))
+
+
+@pytest.fixture(scope="module")
+def hill_rise():
+    """The nine-muscle run of the default motion up to just before the ankle shortfall."""
+    cfg = SimulationConfig(muscles="hill")
+    return sts_pin.simulate(cfg.replace(solver=dataclasses.replace(cfg.solver, t_end=0.85)))
+
+
+def test_alternate_hill_default_run_tracks_and_records_sensors(alternate_run):
+    s = alternate_run.summary
+    assert s["max_com_tracking_error_m"] < 0.02
+    assert s["initial"]["static_residual"] < 1e-9
+    rec = alternate_run.muscles
+    assert rec["model"] == "alternate-hill"
+    # the GTO follows the series force (eq 8): it is a low-pass of it, never larger in peak
+    assert np.abs(rec["gto_force"]).max() <= np.abs(rec["series_force"]).max()
+    assert np.abs(rec["spindle_force"]).max() > 1.0
+    np.testing.assert_allclose(rec["torque"], alternate_run.tau_net + alternate_run.rates_a
+                               * np.array(SimulationConfig().model_a.physiological_damping), atol=1e-6)
+
+
+def test_hill_run_start_is_static_and_signals_stay_in_range(hill_rise):
+    s = hill_rise.summary
+    assert s["initial"]["static_residual"] < 1e-4
+    rec = hill_rise.muscles
+    assert rec["activation"].min() >= -1e-9 and rec["activation"].max() <= 1.0 + 1e-9
+    assert rec["excitation"].min() >= 0.0 and rec["excitation"].max() <= 1.0
+    assert rec["force"].min() >= 0.0
+    assert np.all(rec["force"] <= rec["capacity"] + 1e-9)
+    assert s["max_com_tracking_error_m"] < 0.02
+    assert np.abs(rec["shortfall"]).max() < 0.5
+
+
+def test_default_motion_with_nine_muscles_fails_for_want_of_dorsiflexors():
+    """Seat-off with the COM far behind the ankle asks more dorsiflexion than tib_ant gives
+    (DESIGN.md §2): the run must fail with the cushion error, not pass silently."""
+    with pytest.raises(sts_pin.SimulationError, match="ankle cushion"):
+        sts_pin.simulate(SimulationConfig(muscles="hill"))
+
+
+@pytest.mark.parametrize("model", ["hill", "alternate-hill"])
+def test_chained_jacobian_with_muscles_matches_finite_differences(model):
+    system, init = sts_pin.build(SimulationConfig(muscles=model))
+    x = init.x.copy()
+    lay = system.layout
+    x[lay.slices["model_a"]] += np.array([0.02, -0.03, 0.04, 0.3, -0.5, 0.6])
+    x[lay.slices["model_v"]] += np.array([0.01, 0.02, -0.01, 0.2, 0.4, -0.3])
+    own = lay.slices["muscles"]
+    x[own] = x[own] * 1.05 + (0.03 if model == "hill" else 0.0)
+    for t in (0.0, 1.3):
+        J = system.jacobian(t, x)
+        J_fd = fd_jacobian(lambda y: system.rhs(t, y), x, h=1e-7)
+        scale = np.abs(J_fd).max(axis=1, keepdims=True) + 1.0
+        np.testing.assert_allclose(J / scale, J_fd / scale, atol=2e-6)
+
+
+def test_muscle_labels_name_every_state():
+    system, _ = sts_pin.build(SimulationConfig(muscles="hill"))
+    assert "muscles.activation[vas_int]" in system.layout.labels
+    assert system.layout.size == 15 + 9
+    system, _ = sts_pin.build(SimulationConfig(muscles="alternate-hill"))
+    assert "muscles.q27[knee]" in system.layout.labels and system.layout.size == 15 + 21
+
+
+# -- bad input ----------------------------------------------------------------------------------
+
+def _with_muscles(**changes):
+    p = dataclasses.replace(HillMuscleParameters(), **changes)
+    return p
+
+
+@pytest.mark.parametrize("field,index,value,match", [
+    ("max_isometric_force", 7, 0.0, r"model_a\.muscles\.max_isometric_force\[soleus\] must be a finite number > 0"),
+    ("optimal_fiber_length", 5, -0.1, r"model_a\.muscles\.optimal_fiber_length\[vas_int\] must be a finite number > 0"),
+    ("pennation_angle_at_optimal", 0, 2.0, r"model_a\.muscles\.pennation_angle_at_optimal\[glut_max2\] must be in"),
+])
+def test_bad_muscle_parameters_name_the_parameter(field, index, value, match):
+    values = list(getattr(HillMuscleParameters(), field))
+    values[index] = value
+    with pytest.raises(ParameterError, match=match):
+        _with_muscles(**{field: tuple(values)})
+
+
+def test_unknown_muscle_name_is_refused():
+    with pytest.raises(ParameterError, match=r"model_a\.muscles\.names\[1\]: unknown muscle 'quads'"):
+        HillMuscleParameters(names=("soleus", "quads"), max_isometric_force=(1.0, 1.0),
+                             optimal_fiber_length=(0.1, 0.1), tendon_slack_length=(0.1, 0.1),
+                             pennation_angle_at_optimal=(0.0, 0.0))
+    with pytest.raises(ParameterError, match="muscles must be one of none, alternate-hill, hill"):
+        SimulationConfig(muscles="thelen")
+
+
+def test_impossible_slack_length_at_the_initial_posture():
+    slack = list(HillMuscleParameters().tendon_slack_length)
+    slack[MUSCLES.index("vas_int")] = 0.5
+    cfg = SimulationConfig(muscles="hill")
+    cfg = cfg.replace(model_a=dataclasses.replace(
+        cfg.model_a, muscles=dataclasses.replace(cfg.model_a.muscles, tendon_slack_length=tuple(slack))))
+    with pytest.raises(ParameterError, match=r"model_a\.muscles\.tendon_slack_length\[vas_int\] = 0\.5 m must be <"):
+        sts_pin.build(cfg)
+
+
+def test_cli_bad_muscle_input_exits_2_and_writes_nothing(tmp_path, capsys):
+    from sts_pin.cli import main
+    out = tmp_path / "run"
+    forces = list(HillMuscleParameters().max_isometric_force)
+    forces[MUSCLES.index("soleus")] = -5.0
+    code = main(["simulate", "--out", str(out), "--muscles", "hill",
+                 "--set", f"model_a.muscles.max_isometric_force={tuple(forces)}"])
+    assert code == 2 and not out.exists()
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "model_a.muscles.max_isometric_force[soleus]" in err[0]
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_cli_writes_muscles_csv(tmp_path):
+    from sts_pin.cli import main
+    from sts_pin.viz.muscle_plots import read_muscles_csv
+    out = tmp_path / "run"
+    assert main(["simulate", "--out", str(out), "--muscles", "hill", "--t-end", "0.6"]) == 0
+    cols = read_muscles_csv(out / "muscles.csv")
+    for m in MUSCLES:
+        for kind in ("excitation", "activation", "fibre_length", "fibre_velocity", "force"):
+            assert f"{m}_{kind}" in cols
+    summary = json.loads((out / "summary.json").read_text())
+    assert set(summary["muscles"]["per_muscle"]) == set(MUSCLES)
+    assert "peak_activation" in summary["muscles"]["per_muscle"]["vas_int"]
+    assert summary["parameters"]["muscles"] == "hill"
+    # a run's summary repeats it, muscles included
+    assert SimulationConfig.from_dict(summary["parameters"]).muscles == "hill"
