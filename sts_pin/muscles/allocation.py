@@ -45,15 +45,15 @@ class ExcitationRule:
             Gf = G * free
             c = b - G @ upper
             lam = _solve3(Gf @ Gf.T + self._eye, c)
-            e = np.where(free, G.T @ lam, upper)
-            low, high = free & (e < 0.0), free & (e > 1.0)
-            if low.any() or high.any():
+            g = G.T @ lam                  # the value each muscle takes if free
+            low, high = free & (g < 0.0), free & (g > 1.0)
+            if (low | high).any():
                 lower = lower | low
                 upper = upper | high
                 continue
+            e = np.where(free, g, upper)
             # KKT at the bounds: release the worst wrongly held muscle, if any
-            g = G.T @ lam                  # the value each muscle would take if free
-            wrong = np.where(lower, g, 0.0) + np.where(upper, 1.0 - g, 0.0)
+            wrong = np.where(lower, g, np.where(upper, 1.0 - g, 0.0))
             k = int(np.argmax(wrong))
             if wrong[k] > 1e-12:
                 lower, upper = lower.copy(), upper.copy()
@@ -63,7 +63,7 @@ class ExcitationRule:
         else:  # pragma: no cover - the box QP always settles within these iterations
             raise RuntimeError("excitation rule: active set did not settle")
         self._lower, self._upper = lower, upper
-        return np.clip(e, 0.0, 1.0), free, upper, lam
+        return e, free, upper, lam
 
     def partials(self, G, b, e, free, upper, lam, dG, db):
         """de/dp for directions p: dG (P × 3 × n) and db (P × 3); returns n × P."""

@@ -81,3 +81,11 @@ def activation_rate(e, a, tau_act: float, tau_deact: float, smoothing: float):
     dk_ds = -(f + 0.5) / (tau_act * s * s) + (0.5 - f) / tau_deact
     rate = k * d
     return rate, k + d * dk_df * df, -k + d * (-dk_df * df + 1.5 * dk_ds)
+
+
+def activation_rate_value(e, a, tau_act: float, tau_deact: float, smoothing: float):
+    """ȧ of :func:`activation_rate` without its partials (the rhs path)."""
+    d = e - a
+    f = 0.5 * np.tanh(smoothing * d)
+    s = 0.5 + 1.5 * a
+    return ((f + 0.5) / (tau_act * s) + (0.5 - f) * s / tau_deact) * d

@@ -64,7 +64,7 @@ class HillMuscles:
         # Moco's bounds on the normalised fibre length; outside them the curves are held (and
         # the rhs stays finite at the wild trial states a stiff solver may probe)
         ln_raw = lm / self.lopt
-        ln, vn = np.clip(ln_raw, LN_MIN, LN_MAX), vm / self.vscale
+        ln, vn = np.minimum(np.maximum(ln_raw, LN_MIN), LN_MAX), vm / self.vscale
         fl, dfl = curves.active_force_length(ln, derivative)
         fpe, dfpe = curves.passive_force_length(ln, derivative)
         if derivative:
@@ -108,7 +108,7 @@ class HillMuscles:
         m = self.mechanics(u[_Q], u[_V], derivative=False)
         G, b = self.allocation_problem(m, u[_DEMAND])
         e = self.rule.solve(G, b)[0]
-        rate = curves.activation_rate(e, a, *self._act)[0]
+        rate = curves.activation_rate_value(e, a, *self._act)
         return rate, {"muscles.torque": m["R"].T @ self.forces(a, m)}
 
     def partials(self, t, a, u) -> Partials:
