@@ -96,3 +96,34 @@ def check_reachable(body: Body, times: np.ndarray, targets: np.ndarray, lower: n
             raise UnreachableError(
                 f"trajectory: COMB ({target[0]:.4f}, {target[1]:.4f}) m at t = {t:.3f} s is unreachable "
                 f"within the model-V limits plus their maximum deformations (closest COM {err * 1e3:.1f} mm away)")
+
+
+def closest_posture(body: Body, target: np.ndarray, lower: np.ndarray, upper: np.ndarray,
+                    guesses: tuple = ()) -> PostureSolution:
+    """The posture within [lower, upper] whose COM comes closest to ``target`` (any ankle).
+
+    Projected Gauss-Newton steps from a few seeds (it crosses the straight-knee singularity
+    where a trust-region search stalls), then bounded least squares from the best point.
+    """
+    seeds = list(guesses) + [np.radians([90.0, -90.0, 100.0]), np.radians([88.0, -15.0, 15.0]),
+                             0.5 * (lower + upper)]
+    best = None
+    for seed in seeds:
+        q = np.clip(np.asarray(seed, dtype=float), lower, upper)
+        for _ in range(50):
+            com, J = body.com_jacobian(q)
+            r = target - com
+            if r @ r < 1e-20:
+                break
+            q = np.clip(q + J.T @ np.linalg.lstsq(J @ J.T, r, rcond=None)[0], lower, upper)
+        if np.linalg.norm(target - body.com(q)) > 1e-9:
+            sol = least_squares(lambda qq: body.com(qq) - target, np.clip(q, lower + 1e-9, upper - 1e-9),
+                                jac=lambda qq: body.com_jacobian(qq)[1], bounds=(lower, upper),
+                                xtol=1e-14, ftol=1e-14, gtol=1e-14)
+            q = sol.x
+        trial = PostureSolution(q, float(np.linalg.norm(body.com(q) - target)))
+        if best is None or trial.residual < best.residual:
+            best = trial
+        if best.residual < 1e-9:
+            break
+    return best
