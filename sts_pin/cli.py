@@ -12,14 +12,14 @@ import time
 import warnings
 from importlib import metadata
 
-from .params import METHODS, ParameterError, SimulationConfig
+from .params import METHODS, MUSCLE_MODELS, ParameterError, SimulationConfig
 from .paramtree import from_toml, set_path
 
 #: Options that are shorthands for a parameter path (conflicting with ``--set`` of that path).
 SHORTHANDS = {"method": "solver.method", "rtol": "solver.rtol", "atol": "solver.atol",
               "dt": "solver.dt", "t_end": "solver.t_end", "fd_jacobian": "solver.analytic_jacobian",
               "no_seat": "model_a.seat.enabled", "ankle_deg": "initial.ankle_deg",
-              "trajectory": "trajectory_csv"}
+              "trajectory": "trajectory_csv", "muscles": "muscles"}
 
 
 def apply_override(config: SimulationConfig, assignment: str) -> SimulationConfig:
@@ -96,6 +96,8 @@ def config_from_args(args) -> SimulationConfig:
         flags["fd_jacobian"] = False
     if args.no_seat:
         flags["no_seat"] = False
+    if getattr(args, "muscles", None):
+        flags["muscles"] = args.muscles
     assignments = [(SHORTHANDS[k], v) for k, v in flags.items() if v is not None]
     assignments += [tuple(a.split("=", 1)) if "=" in a else (a, None) for a in args.set or []]
     # Solver fields are applied together: t_end and dt constrain each other.
@@ -230,6 +232,8 @@ def build_parser() -> argparse.ArgumentParser:
                           "repeats it), a JSON file, or a run's summary.json")
     sim.add_argument("--set", action="append", metavar="PATH=VALUE",
                      help="override any parameter, e.g. model_a.pid.kp='(5e4,4e4,3e4)' or body.hat.mass=50")
+    sim.add_argument("--muscles", choices=MUSCLE_MODELS, default=None,
+                     help="what turns the PID torque into joint torque (default none: the PID torque)")
     sim.set_defaults(func=_simulate)
 
     def study_options(p):
@@ -258,6 +262,8 @@ def build_parser() -> argparse.ArgumentParser:
     se.set_defaults(func=_sensitivity)
     from .viz.cli import register
     register(sub)
+    from .compare import register as register_compare
+    register_compare(sub)
     return parser
 
 

@@ -34,10 +34,12 @@ class Observer:
             com_v[k] = mv.body.com(qv[k])
             c_a, J_a = ma.body.com_jacobian(qa[k])
             com_a[k], com_a_vel[k] = c_a, J_a @ va[k]
-            tau_pid[k] = pid.output(z[k], qv[k], vv[k], qa[k], va[k])
-            tau_net[k] = ma.net_torque(qa[k], va[k], tau_pid[k])
+            # the drive of model-A: the PID torque, or the muscles' torque in a run with muscles
+            sig = system.signals(float(t[k]), X[:, k])
+            tau_pid[k], tau_drive = sig["model_a.pid.torque"], sig[system.torque_signal]
+            tau_net[k] = ma.net_torque(qa[k], va[k], tau_drive)
             seat_force[k] = ma.seat_force(qa[k], va[k])[0]
-            acc = ma.acceleration(qa[k], va[k], tau_pid[k])
+            acc = ma.acceleration(qa[k], va[k], tau_drive)
             grf[k], moment[k] = ma.body.ground_reaction(qa[k], va[k], acc, seat_force[k])
         loaded = grf[:, 1] >= UNLOADED_FORCE
         cop_x = np.where(loaded, moment / np.where(loaded, grf[:, 1], 1.0), np.nan)

@@ -52,6 +52,8 @@ class Result:
     cushion_v: np.ndarray
     """Cushion deformation of model-V as a fraction of its maximum, (N, 3)."""
     cushion_a: np.ndarray
+    muscles: dict | None = None
+    """Per-muscle time series ({signal: N × n_muscles}, see sts_pin.muscles.records), or None."""
     summary: dict = field(default_factory=dict)
 
     def tables(self) -> Tables:
@@ -74,7 +76,11 @@ class Result:
                "com_a_vx": self.com_a_vel[:, 0], "com_a_vy": self.com_a_vel[:, 1],
                "seat_fy": self.seat_force, "grf_x": self.grf[:, 0], "grf_y": self.grf[:, 1],
                "cop_x": self.cop_x}
-        return Tables(angles=angles, torques=torques, com=com, summary=self.summary)
+        muscles = None
+        if self.muscles is not None:
+            from .muscles.records import muscle_table
+            muscles = muscle_table(self.muscles, self.time)[1]
+        return Tables(angles=angles, torques=torques, com=com, summary=self.summary, muscles=muscles)
 
     def state(self, label: str) -> np.ndarray:
         """One state's time series, by label (``result.state_labels`` lists them)."""
@@ -100,6 +106,9 @@ class Result:
         try:
             for key, (name, columns) in FILES.items():
                 write_csv(tmp / name, columns, getattr(tables, key))
+            if self.muscles is not None:
+                from .muscles.records import muscle_table
+                write_csv(tmp / "muscles.csv", *muscle_table(self.muscles, self.time))
             opensim.write_mot(tmp / "motion.mot", tables)
             opensim.write_sto(tmp / "moments.sto", tables)
             (tmp / "summary.json").write_text(json.dumps(summary_json(self.summary), indent=2) + "\n")
@@ -203,6 +212,7 @@ def _jsonable(obj, digits: int | None = 10):
 
 def label(system, init, sol, stats: dict, config) -> "Result":
     """The labelled :class:`Result` of a solve: outputs on the grid and the summary."""
+    from .muscles.records import record_muscles
     from .observe import Observer
     from .summary import build_summary
 
@@ -210,6 +220,7 @@ def label(system, init, sol, stats: dict, config) -> "Result":
     out = observer.series(sol.t, sol.y)
     out.pop("integral")
     out.pop("loaded")
-    result = Result(state_labels=list(system.layout.labels), states=sol.y.T, **out)
+    result = Result(state_labels=list(system.layout.labels), states=sol.y.T,
+                    muscles=record_muscles(system, sol.t, sol.y.T, out["tau_pid"]), **out)
     result.summary = build_summary(result, init, stats, config, observer, sol)
     return result

@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import minimize_scalar
 
+from .muscles.records import muscle_summary
 from .params import JOINTS, SimulationConfig
 
 THESIS_TRACKING_DEG = {"ankle": 1.0, "knee": 3.0, "hip": 4.0}
@@ -240,6 +241,7 @@ def build_summary(r, init, stats, config: SimulationConfig, observer, sol) -> di
                  "x_m": init.hip_x},
         "foot": {"toe_x_m": toe, "ankle_x_m": float(system.model_a.body.ankle_position[0]),
                  "heel_x_m": heel},
+        "muscles": muscle_summary(r.muscles, r.time),
         "solver": stats,
     }
     summary["outcome"] = outcome(summary, an, config, float(system.trajectory.t_end))

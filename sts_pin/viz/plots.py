@@ -422,6 +422,20 @@ register("forces", lambda tables, opts: forces_figure(tables))
 #: Names of the built-in figures (without extension); :data:`BUILDERS` may hold more.
 FIGURES = tuple(BUILDERS)
 
+
+def _muscle_figure(kind: str) -> Builder:
+    """Activation or force figure of a run with muscles (skipped without ``muscles.csv``)."""
+    def build(tables: Tables, opts: PlotOptions):
+        if tables.muscles is None:
+            return None
+        from .muscle_plots import activation_figure, force_figure
+        return (activation_figure if kind == "activation" else force_figure)(tables.muscles)
+    return build
+
+
+register("muscle_activation", _muscle_figure("activation"))
+register("muscle_force", _muscle_figure("force"))
+
 #: Suffixes of the files :func:`plot_all` writes; an existing target folder holding anything
 #: else is refused rather than replaced.
 SUFFIXES = (".png", ".svg")
