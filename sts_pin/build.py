@@ -7,6 +7,7 @@ import numpy as np
 
 from .body import Body
 from .control.pid import JointPID
+from .elements.assist import Assist, TorqueSum
 from .elements.seat import Seat
 from .models import ModelA, ModelV
 from .muscles import make_actuator
@@ -38,14 +39,19 @@ class InitialState:
     """Largest |state derivative| at t0 (0 for a static start; not 0 when a K_I is 0)."""
 
 
-def assemble(model_v: ModelV, model_a: ModelA, pid: JointPID, trajectory, actuator=None) -> System:
-    """The system in evaluation order: COMB → model-V → PID → actuator (muscles) → model-A."""
+def assemble(model_v: ModelV, model_a: ModelA, pid: JointPID, trajectory, actuator=None,
+             assist=None) -> System:
+    """The system in evaluation order: COMB → model-V → PID → actuator (muscles) → assistive
+    device → model-A (driven by the subject's torque plus the device's)."""
     torque = "model_a.pid.torque" if actuator is None else actuator.torque_output
     components = [ComSource(trajectory),
                   BodyComponent(model_v, ("comb.position", "comb.velocity")),
                   pid]
     if actuator is not None:
         components.append(actuator)
+    if assist is not None:
+        components += [assist, TorqueSum(torque, "assist.torque")]
+        torque = "model_a.torque"
     body_a = BodyComponent(model_a, (torque,), torque_input=torque)
     components.append(body_a)
     # states laid out as model-V, model-A, PID, actuator (the evaluation order differs)
@@ -75,6 +81,11 @@ def build(config: SimulationConfig) -> tuple[System, InitialState]:
     hold = body_a.gravity_torque(q0) - model_a.cushion.torque(q0, np.zeros(3))
     seat_force, seat_height = 0.0, None
     hip, J = body_a.hip_jacobian(q0)
+    assist, device = None, np.zeros(3)
+    if config.assist.kind != "none":
+        assist = Assist(config.assist, body_a, float(hip[1]))
+        device = assist.torque(0.0, q0)  # the device holds its share at t0, the seat and subject the rest
+    hold = hold - device
     if config.model_a.seat.enabled:
         jy = J[1]
         seat_force = max(0.0, float(jy @ hold) / float(jy @ jy))
@@ -82,7 +93,7 @@ def build(config: SimulationConfig) -> tuple[System, InitialState]:
         model_a.seat = Seat(config.model_a.seat, seat_height)
         hold = hold - jy * seat_force
     actuator = make_actuator(config)
-    system = assemble(model_v, model_a, pid, trajectory, actuator)
+    system = assemble(model_v, model_a, pid, trajectory, actuator, assist)
     parts = {model_v.name: np.concatenate([q0, np.zeros(3)]),
              model_a.name: np.concatenate([q0, np.zeros(3)]),
              pid.name: pid.integral_for(hold)}
@@ -92,7 +103,7 @@ def build(config: SimulationConfig) -> tuple[System, InitialState]:
     start_acc = float(np.abs(system.rhs(0.0, x0)).max())
     system.n_rhs = 0
     return system, InitialState(x0, q0, seated.residual, sag, seat_force, seat_height, float(hip[0]),
-                                hold, family, start_acc)
+                                hold + device, family, start_acc)
 
 
 def _seated_posture(body, target, lo, hi, config: SimulationConfig, comb0, sag):

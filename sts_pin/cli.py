@@ -67,8 +67,33 @@ def load_config(path: str) -> SimulationConfig:
         raise ParameterError(f"--config {path}: {exc}") from None
 
 
+def _assist(config: SimulationConfig, spec: str) -> SimulationConfig:
+    """``--assist knee-spring:K`` (N m/rad), ``profile:CSV`` (time,ankle,knee,hip in N m) or
+    ``seat-lift:F`` (N)."""
+    from pathlib import Path
+    kind, _, value = spec.partition(":")
+    number = None
+    try:
+        number = float(value)
+    except ValueError:
+        pass
+    if kind == "knee-spring" and number is not None:
+        return set_path(config, "assist", {"kind": "spring", "stiffness": (0.0, number, 0.0)})
+    if kind == "profile" and value:
+        config = set_path(config, "assist", {"kind": "profile", "profile_csv": str(Path(value).resolve())})
+        from .elements.assist import read_profile
+        read_profile(config.assist.profile_csv)  # an unreadable file fails before the run
+        return config
+    if kind == "seat-lift" and number is not None:
+        return set_path(config, "assist", {"kind": "seat_lift", "lift_force": number})
+    raise ParameterError(f"--assist expects knee-spring:K (N m/rad), profile:CSV or seat-lift:F (N), "
+                         f"got {spec!r}")
+
+
 def _conflicts(args) -> None:
     paths = [a.split("=", 1)[0].strip() for a in (args.set or [])]
+    if args.assist and any(p.startswith("assist.") for p in paths):
+        raise ParameterError("--assist conflicts with --set assist.*: give the device once")
     for dest, path in SHORTHANDS.items():
         given = getattr(args, dest)
         if given in (None, False):
@@ -93,6 +118,8 @@ def config_from_args(args) -> SimulationConfig:
     if (args.height, args.mass, args.legs) != (None, None, None):
         from .subject import scale_subject
         config = scale_subject(config, args.height, args.mass, args.legs)
+    if args.assist:
+        config = _assist(config, args.assist)
     flags = {"method": args.method, "rtol": args.rtol, "atol": args.atol, "dt": args.dt,
              "t_end": args.t_end, "ankle_deg": args.ankle_deg}
     if args.fd_jacobian:
@@ -236,6 +263,11 @@ def build_parser() -> argparse.ArgumentParser:
                      help="scale the body to a subject this heavy, kg (20-250; the thesis's: 72.6)")
     sim.add_argument("--legs", type=int, choices=(1, 2), default=None,
                      help="1: the thesis's chain (the trunk on one leg); 2: both legs lumped in the chain")
+    sim.add_argument("--assist", metavar="DEVICE",
+                     help="an assistive device in parallel with the subject: knee-spring:K "
+                          "(N m/rad, rest at the straight knee), profile:CSV (time,ankle,knee,hip "
+                          "torques, N m) or seat-lift:F (N upward on the hip near the seat); "
+                          "other springs: --set assist.kind=spring --set assist.stiffness=(...)")
     sim.add_argument("--config", metavar="FILE",
                      help="start from these parameters: a TOML scenario (a run's scenario.toml "
                           "repeats it), a JSON file, or a run's summary.json")

@@ -26,7 +26,8 @@ class Observer:
         qv, vv, qa, va, z = (parts[k].T for k in ("q_v", "v_v", "q_a", "v_a", "integral"))
         mv, ma, pid = system.model_v, system.model_a, system.pid
         n = t.size
-        tau_pid, tau_net = np.empty((n, 3)), np.empty((n, 3))
+        tau_pid, tau_net, tau_subject, tau_assist = (np.zeros((n, 3)) for _ in range(4))
+        subject, device = system.subject_torque_signal, system.has("assist")
         comb, com_v, com_a, com_a_vel, grf = (np.empty((n, 2)) for _ in range(5))
         seat_force, moment = np.empty(n), np.empty(n)
         for k in range(n):
@@ -37,6 +38,9 @@ class Observer:
             # the drive of model-A: the PID torque, or the muscles' torque in a run with muscles
             sig = system.signals(float(t[k]), X[:, k])
             tau_pid[k], tau_drive = sig["model_a.pid.torque"], sig[system.torque_signal]
+            tau_subject[k] = sig[subject]
+            if device:
+                tau_assist[k] = sig["assist.torque"]
             tau_net[k] = ma.net_torque(qa[k], va[k], tau_drive)
             seat_force[k] = ma.seat_force(qa[k], va[k])[0]
             acc = ma.acceleration(qa[k], va[k], tau_drive)
@@ -45,6 +49,7 @@ class Observer:
         cop_x = np.where(loaded, moment / np.where(loaded, grf[:, 1], 1.0), np.nan)
         return {"time": t, "angles_v": qv, "angles_a": qa, "rates_v": vv, "rates_a": va,
                 "integral": z, "tau_pid": tau_pid, "tau_net": tau_net,
+                "tau_subject": tau_subject, "tau_assist": tau_assist,
                 "power_pid": tau_pid * va + 0.0, "power_net": tau_net * va + 0.0,
                 "comb": comb, "com_v": com_v, "com_a": com_a, "com_a_vel": com_a_vel,
                 "seat_force": seat_force, "grf": grf, "cop_x": cop_x, "loaded": loaded,

@@ -484,6 +484,43 @@ class FootParameters:
         _non_negative("heel_behind_ankle", self.heel_behind_ankle, 0.5, "m")
 
 
+ASSIST_KINDS = ("none", "spring", "profile", "seat_lift")
+
+
+@dataclass(frozen=True)
+class AssistParameters:
+    """An assistive device acting on model-A's joints in parallel with the subject's own torque
+    (thesis §1.1 names assistive devices as the motivation; :mod:`sts_pin.elements.assist`)."""
+
+    kind: str = "none"
+    """``none``, ``spring`` (joint springs), ``profile`` (torques over time from a CSV) or
+    ``seat_lift`` (a constant upward force on the hip near the seat)."""
+    stiffness: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    """Spring stiffness of (ankle, knee, hip), N m/rad (Moco's knee spring: 50-90)."""
+    rest_angle_deg: tuple[float, float, float] = (90.0, 0.0, 0.0)
+    """Spring rest angles of (ankle, knee, hip), deg (default: standing)."""
+    profile_csv: str | None = None
+    """``time,ankle,knee,hip`` torque profile (s, N m) for ``kind = "profile"``."""
+    profile_csv_sha256: str | None = None
+    """SHA-256 of that file; when set, a file whose content differs is refused (replays)."""
+    lift_force: float = 0.0
+    """Upward force of the seat lift on the hip joint centre, N."""
+    lift_stroke: float = 0.15
+    """Height above the seated hip over which the lift pushes (fading over its last third), m."""
+
+    def __post_init__(self) -> None:
+        if self.kind not in ASSIST_KINDS:
+            raise ParameterError(f"kind must be one of {', '.join(ASSIST_KINDS)}, got {self.kind!r}")
+        _per_joint("stiffness", self.stiffness, _non_negative, 1e4, "N m/rad")
+        _per_joint("rest_angle_deg", self.rest_angle_deg, _angle)
+        _non_negative("lift_force", self.lift_force, 2000.0, "N")
+        _positive("lift_stroke", self.lift_stroke, 1.0, "m")
+        if self.kind == "profile" and not self.profile_csv:
+            raise ParameterError("profile_csv is needed for kind = profile")
+        if self.kind != "profile" and self.profile_csv is not None:
+            raise ParameterError(f"profile_csv is only used with kind = profile, not {self.kind}")
+
+
 METHODS = ("LSODA", "BDF", "Radau", "RK45", "RK23", "DOP853")
 
 
@@ -557,6 +594,8 @@ class SimulationConfig:
     """Optional path of a user ``time,x,y`` COMB file (s, m); replaces ``trajectory`` when set."""
     trajectory_csv_sha256: str | None = None
     """SHA-256 of that file; when set, a file whose content differs is refused (replays)."""
+    assist: AssistParameters = AssistParameters()
+    """An assistive device in parallel with the subject's torque (none by default)."""
     muscles: str = "none"
     """What turns the PID torque demand into joint torque: ``none`` (the PID torque itself),
     ``alternate-hill`` (thesis eq 5-12, ``model_a.alternate_hill``) or ``hill`` (nine

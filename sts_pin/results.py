@@ -52,6 +52,12 @@ class Result:
     cushion_v: np.ndarray
     """Cushion deformation of model-V as a fraction of its maximum, (N, 3)."""
     cushion_a: np.ndarray
+    tau_subject: np.ndarray | None = None
+    """The subject's own joint torque (PID output, or the muscles' torque), N m."""
+    tau_assist: np.ndarray | None = None
+    """The assistive device's joint torque (zero without one), N m."""
+    baseline_subject: np.ndarray | None = None
+    """With a device: the subject's torque in the same run without it, on the same grid, N m."""
     muscles: dict | None = None
     """Per-muscle time series ({signal: N × n_muscles}, see sts_pin.muscles.records), or None."""
     summary: dict = field(default_factory=dict)
@@ -80,7 +86,9 @@ class Result:
         if self.muscles is not None:
             from .muscles.records import muscle_table
             muscles = muscle_table(self.muscles, self.time)[1]
-        return Tables(angles=angles, torques=torques, com=com, summary=self.summary, muscles=muscles)
+        assist = self.assist_table()[1] if self.baseline_subject is not None else None
+        return Tables(angles=angles, torques=torques, com=com, summary=self.summary, muscles=muscles,
+                      assist=assist)
 
     def state(self, label: str) -> np.ndarray:
         """One state's time series, by label (``result.state_labels`` lists them)."""
@@ -88,6 +96,16 @@ class Result:
             return self.states[:, self.state_labels.index(label)]
         except ValueError:
             raise KeyError(f"no state {label!r}; the states are: {', '.join(self.state_labels)}") from None
+
+    def assist_table(self) -> tuple[list[str], dict[str, np.ndarray]]:
+        """``assist.csv``: per joint the device's torque, the subject's torque with the device
+        and without it (the same motion run again without the device), N m."""
+        table = {"time": self.time}
+        for i, j in enumerate(JOINTS):
+            table[f"{j}_device"] = self.tau_assist[:, i]
+            table[f"{j}_subject"] = self.tau_subject[:, i]
+            table[f"{j}_subject_without_device"] = self.baseline_subject[:, i]
+        return list(table), table
 
     def write(self, directory: str | Path, force: bool = False) -> Path:
         """Write the CSVs, ``summary.json`` and the OpenSim files into ``directory``.
@@ -111,6 +129,8 @@ class Result:
                 write_csv(tmp / "muscles.csv", *muscle_table(self.muscles, self.time))
             opensim.write_mot(tmp / "motion.mot", tables)
             opensim.write_sto(tmp / "moments.sto", tables)
+            if self.baseline_subject is not None:
+                write_csv(tmp / "assist.csv", *self.assist_table())
             (tmp / "summary.json").write_text(json.dumps(summary_json(self.summary), indent=2) + "\n")
             if "parameters" in self.summary:
                 (tmp / "scenario.toml").write_text(scenario_toml(self.summary))

@@ -14,4 +14,14 @@ def simulate(config: SimulationConfig | None = None) -> Result:
     config = config or SimulationConfig()
     system, init = build(config)
     sol, stats = solve(system, init.x, config)
-    return label(system, init, sol, stats, config)
+    result = label(system, init, sol, stats, config)
+    if config.assist.kind != "none":  # the same run without the device, for the comparison
+        from .params import AssistParameters
+        from .summary import assist_summary
+
+        baseline = simulate(config.replace(assist=AssistParameters()))
+        result.baseline_subject = baseline.tau_subject
+        result.summary["assist"] = assist_summary(result.summary, baseline.summary, config.assist)
+        if config.assist.kind == "profile":
+            result.summary["parameters"]["assist"]["profile_csv_sha256"] = system["assist"].sha256
+    return result

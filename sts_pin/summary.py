@@ -7,6 +7,7 @@ scalar search for a peak, bisection for a crossing), so they do not depend on th
 from __future__ import annotations
 
 import numpy as np
+from scipy.integrate import trapezoid
 from scipy.optimize import minimize_scalar
 
 from .muscles.records import muscle_summary
@@ -150,6 +151,31 @@ def sit_to_stand_events(an: Analysis, seat_enabled: bool) -> dict:
     }
 
 
+def subject_torque(an: Analysis) -> dict:
+    """Per joint, the subject's own torque (PID, or muscles): peak |τ| (N m), impulse ∫|τ| dt
+    (N m s) and positive work ∫ max(τ ω, 0) dt (J), on the solver's steps."""
+    t = an.t
+    tau, omega = an.out["tau_subject"], an.out["rates_a"]
+    out = {}
+    for i, j in enumerate(JOINTS):
+        peak = an.peak(lambda o, i=i: np.abs(o["tau_subject"][:, i]))
+        out[j] = {"peak_N_m": peak[0], "peak_time": peak[1],
+                  "impulse_N_m_s": float(trapezoid(np.abs(tau[:, i]), t)),
+                  "positive_work_J": float(trapezoid(np.maximum(tau[:, i] * omega[:, i], 0.0), t))}
+    return out
+
+
+def assist_summary(with_device: dict, without_device: dict, params) -> dict:
+    """The device's effect on the subject's own torque: with it, without it, and the change."""
+    a, b = with_device["subject_torque"], without_device["subject_torque"]
+    change = {j: {k: (100.0 * (a[j][k] - b[j][k]) / b[j][k] if b[j][k] else None)
+                  for k in ("peak_N_m", "impulse_N_m_s", "positive_work_J")} for j in JOINTS}
+    return {"kind": params.kind, "device_peak_N_m": with_device["device_peak_N_m"],
+            "subject_with_device": a, "subject_without_device": b, "change_percent": change,
+            "note": "subject = the PID's (or the muscles') own torque; the device acts in "
+                    "parallel, so the net joint torque is subject + device (eq 29-31)"}
+
+
 def centre_of_pressure(an: Analysis, toe: float, heel: float) -> dict:
     """Where the centre of pressure leaves the foot [toe, heel] (x, m) while it is loaded."""
     loaded = an.out["loaded"]
@@ -225,6 +251,7 @@ def build_summary(r, init, stats, config: SimulationConfig, observer, sol) -> di
                       "knee 0, hip 0 deg; positive torque = ankle dorsiflexion, knee extension, hip flexion",
         "peak_net_torque": peak_torques(an, "tau_net", mass),
         "peak_pid_torque": peak_torques(an, "tau_pid", mass),
+        "subject_torque": subject_torque(an),
         "max_tracking_error_deg": track,
         "max_com_tracking_error_m": com_err,
         "max_cushion_fraction": cushion,
@@ -247,6 +274,9 @@ def build_summary(r, init, stats, config: SimulationConfig, observer, sol) -> di
         "muscles": muscle_summary(r.muscles, r.time),
         "solver": stats,
     }
+    if system.has("assist"):
+        summary["device_peak_N_m"] = {j: an.peak(lambda o, i=i: np.abs(o["tau_assist"][:, i]))[0]
+                                      for i, j in enumerate(JOINTS)}
     summary["outcome"] = outcome(summary, an, config, float(system.trajectory.t_end))
     summary["parameters"] = config.to_dict()
     if config.trajectory_csv is not None:  # replayable from any folder, and only with this file

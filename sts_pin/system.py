@@ -115,6 +115,12 @@ class System:
         return self._by_name["model_a"].torque_input
 
     @property
+    def subject_torque_signal(self) -> str:
+        """The subject's own torque (the PID's, or the muscles'), without an assistive device's."""
+        drive = self._by_name.get("model_a.drive")
+        return drive.inputs[0] if drive is not None else self.torque_signal
+
+    @property
     def muscles(self):
         return self._by_name.get("muscles")
 

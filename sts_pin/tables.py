@@ -47,6 +47,9 @@ class Tables:
     summary: dict
     muscles: dict[str, np.ndarray] | None = None
     """``muscles.csv`` columns (runs with muscles; sts_pin.muscles.records), else None."""
+    assist: dict[str, np.ndarray] | None = None
+    """``assist.csv`` columns (runs with an assistive device: per joint ``<joint>_device``,
+    ``<joint>_subject``, ``<joint>_subject_without_device`` in N m), else None."""
 
     @property
     def time(self) -> np.ndarray:
@@ -74,9 +77,16 @@ def load_tables(directory: str | Path) -> Tables:
         raise FileNotFoundError(f"{directory}: not an sts-pin output folder (no summary.json)")
     parts = {key: read_csv(directory / name, cols) for key, (name, cols) in FILES.items()}
     summary = json.loads((directory / "summary.json").read_text())
-    muscles = None
-    if (directory / "muscles.csv").is_file():
-        with open(directory / "muscles.csv") as f:
-            header = f.readline().strip().split(",")
-        muscles = read_csv(directory / "muscles.csv", header)
-    return Tables(summary=summary, muscles=muscles, **parts)
+    return Tables(summary=summary, **optional_tables(directory), **parts)
+
+
+def optional_tables(directory: Path) -> dict[str, dict[str, np.ndarray]]:
+    """``muscles.csv`` and ``assist.csv`` of a folder, for the runs that write them."""
+    extra = {}
+    for key in ("muscles", "assist"):
+        path = Path(directory) / f"{key}.csv"
+        if path.is_file():
+            with open(path) as f:
+                header = f.readline().strip().split(",")
+            extra[key] = read_csv(path, header)
+    return extra

@@ -54,7 +54,7 @@ def load_run(directory: str | PathLike) -> Tables:
     import json
     import warnings
 
-    from ..tables import FILES, read_csv
+    from ..tables import FILES, optional_tables, read_csv
 
     directory = Path(directory)
     if not directory.is_dir():
@@ -99,7 +99,11 @@ def load_run(directory: str | PathLike) -> Tables:
         if not np.array_equal(parts[key]["time"], time):
             raise RunFolderError(f"{directory / FILES[key][0]}: its time column differs from "
                                  f"{FILES['angles'][0]}'s (files from different runs?)")
-    return Tables(summary=summary, **parts)
+    try:
+        extra = optional_tables(directory)
+    except (OSError, ValueError) as exc:
+        raise RunFolderError(f"{directory}: an optional table cannot be read ({_one_line(exc)})") from None
+    return Tables(summary=summary, **extra, **parts)
 
 
 def _as_tables(source: Any) -> Tables:

@@ -433,6 +433,39 @@ def _muscle_figure(kind: str) -> Builder:
     return build
 
 
+def assist_figure(tables: Tables, opts: PlotOptions):
+    """The subject's own torque with and without the assistive device, and the device's, per
+    joint (skipped for runs without a device)."""
+    a = tables.assist
+    if a is None:
+        return None
+    fig = Figure(figsize=(7.5, 7.8), layout="constrained")
+    fig.get_layout_engine().set(rect=(0, 0.06, 1, 0.94))
+    axes = fig.subplots(3, 1, sharex=True)
+    change = _summary_get(tables.summary, "assist", "change_percent", default={}) or {}
+    for ax, j in zip(axes, JOINTS):
+        ax.plot(a["time"], a[f"{j}_subject_without_device"], color="0.4", lw=1.4, ls="--",
+                label="subject, without the device")
+        ax.plot(a["time"], a[f"{j}_subject"], color=_C_PID, lw=1.6, label="subject, with the device")
+        ax.plot(a["time"], a[f"{j}_device"], color="#ff7f0e", lw=1.2, label="device")
+        ax.axhline(0.0, color="0.7", lw=0.6)
+        c = change.get(j, {}) if isinstance(change, dict) else {}
+        if c.get("impulse_N_m_s") is not None:
+            ax.set_title(f"{j}: subject's impulse ∫|τ|dt {c['impulse_N_m_s']:+.0f} %, positive work "
+                         f"{c['positive_work_J']:+.0f} %", loc="left", fontsize=9)
+        ax.set_ylabel(f"τ_{j} (N m)")
+        ax.grid(alpha=0.25)
+    axes[0].legend(fontsize=8, loc="best")
+    axes[-1].set_xlabel("time (s)")
+    kind = _summary_get(tables.summary, "assist", "kind", default="device")
+    fig.suptitle(f"Assistive device ({kind}): the subject's own joint torque", fontsize=11)
+    _caption(fig, "Subject = the PID's (or the muscles') torque; the device acts in parallel, so "
+             "the net joint torque is subject + device. 'Without' is the same motion run again "
+             "without the device. Signs as in docs/MODEL.md.")
+    return fig
+
+
+register("assist", assist_figure)
 register("muscle_activation", _muscle_figure("activation"))
 register("muscle_force", _muscle_figure("force"))
 

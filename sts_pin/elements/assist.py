@@ -1,0 +1,141 @@
+"""Assistive devices: an external torque on model-A's joints in parallel with the subject's own.
+
+The thesis's motivation is rehabilitation and assistive devices (§1.1); it models none. Three
+kinds (:class:`~sts_pin.params.AssistParameters`):
+
+- ``spring``: a joint spring per joint, τ = −k (θ − θ_rest) (N m; k in N m/rad), like the knee
+  spring of OpenSim Moco's squat-to-stand example (50-90 N m/rad, rest at the straight knee);
+- ``profile``: a torque profile over time from a CSV ``time,ankle,knee,hip`` (s, N m),
+  interpolated linearly and held at its first and last rows outside them;
+- ``seat_lift``: a constant upward force F on the hip joint centre (a lifting seat cushion) while
+  the hip is within ``lift_stroke`` above its seated height, faded out by a smoothstep over the
+  stroke's last third; its joint torques are J_hipᵀ (0, F s(y)).
+
+The subject's own torque (the PID's, or the muscles') then supplies less: model-A is driven by
+their sum (:class:`TorqueSum`).
+"""
+from __future__ import annotations
+
+import csv
+import hashlib
+from pathlib import Path
+
+import numpy as np
+
+from ..components import Partials
+from ..params import JOINTS, AssistParameters, ParameterError
+
+
+def read_profile(path: str, sha256: str | None = None) -> tuple[np.ndarray, np.ndarray, str]:
+    """(time, torques N × 3, SHA-256) of a ``time,ankle,knee,hip`` CSV (s, N m)."""
+    where = f"assist.profile_csv {path}"
+    try:
+        raw = Path(path).read_bytes()
+    except OSError as exc:
+        raise ParameterError(f"{where}: cannot be read ({exc.strerror})") from None
+    digest = hashlib.sha256(raw).hexdigest()
+    if sha256 is not None and digest != sha256:
+        raise ParameterError(f"{where}: the file changed since the run was recorded")
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        raise ParameterError(f"{where}: not a text CSV file") from None
+    rows = [r for r in csv.reader(text.splitlines()) if r and not r[0].lstrip().startswith("#")]
+    if rows and [c.strip().lower() for c in rows[0]] == ["time", *JOINTS]:
+        rows = rows[1:]
+    try:
+        data = np.array([[float(c) for c in r] for r in rows], dtype=float)
+    except ValueError:
+        raise ParameterError(f"{where}: every row must be four numbers time,ankle,knee,hip (s, N m)") from None
+    if data.ndim != 2 or data.shape[1] != 4 or len(data) < 2:
+        raise ParameterError(f"{where}: needs at least 2 rows of time,ankle,knee,hip (s, N m)")
+    if not np.all(np.isfinite(data)) or np.any(np.diff(data[:, 0]) <= 0):
+        raise ParameterError(f"{where}: values must be finite and time must increase strictly")
+    if np.abs(data[:, 1:]).max() > 1000.0:
+        raise ParameterError(f"{where}: torques must be within ±1000 N m")
+    return data[:, 0], data[:, 1:], digest
+
+
+def _smoothstep(s: float) -> tuple[float, float]:
+    """1 → 0 over s ∈ [0, 1] (C¹), and its derivative."""
+    if s <= 0.0:
+        return 1.0, 0.0
+    if s >= 1.0:
+        return 0.0, 0.0
+    return 1.0 - s * s * (3.0 - 2.0 * s), -6.0 * s * (1.0 - s)
+
+
+class Assist:
+    """The device as a component: reads θ_A, outputs ``assist.torque`` (N m per joint)."""
+
+    name = "assist"
+    state_labels = ()
+    state_outputs: dict = {}
+    outputs = ("assist.torque",)
+
+    def __init__(self, params: AssistParameters, body=None, hip_height: float | None = None):
+        self.params = params
+        self.kind = params.kind
+        self.inputs = ("model_a.q",)
+        self._empty = np.empty(0)
+        self.stiffness = np.array(params.stiffness, dtype=float)
+        self.rest = np.radians(params.rest_angle_deg)
+        self.sha256 = None
+        if self.kind == "profile":
+            self._t, self._tau, self.sha256 = read_profile(params.profile_csv, params.profile_csv_sha256)
+        self.body = body
+        self.hip_height = hip_height
+        self._zero = np.zeros(3)
+
+    def _lift(self, q):
+        point, J = self.body.hip_jacobian(q)
+        p = self.params
+        fade_from = self.hip_height + (2.0 / 3.0) * p.lift_stroke
+        s = (point[1] - fade_from) / (p.lift_stroke / 3.0)
+        w, dw = _smoothstep(s)
+        return J, p.lift_force * w, p.lift_force * dw / (p.lift_stroke / 3.0)
+
+    def torque(self, t: float, q: np.ndarray) -> np.ndarray:
+        if self.kind == "spring":
+            return -self.stiffness * (q - self.rest)
+        if self.kind == "profile":
+            return np.array([np.interp(t, self._t, self._tau[:, i]) for i in range(3)])
+        if self.kind == "seat_lift":
+            J, f, _ = self._lift(q)
+            return J[1] * f
+        return self._zero
+
+    def evaluate(self, t, x, u):
+        return self._empty, {"assist.torque": self.torque(t, u["model_a.q"])}
+
+    def partials(self, t, x, u) -> Partials:
+        q = u["model_a.q"]
+        if self.kind == "spring":
+            d = np.diag(-self.stiffness)
+        elif self.kind == "seat_lift":
+            J, f, df_dy = self._lift(q)
+            d = self.body.hip_force_dq(q, np.array([0.0, f])) + np.outer(J[1], df_dy * J[1])
+        else:
+            return Partials()
+        return Partials(dy_du={"assist.torque": {"model_a.q": d}})
+
+
+class TorqueSum:
+    """Model-A's drive: the subject's own torque plus the device's (``model_a.torque``)."""
+
+    name = "model_a.drive"
+    state_labels = ()
+    state_outputs: dict = {}
+    outputs = ("model_a.torque",)
+
+    def __init__(self, subject: str, device: str = "assist.torque"):
+        self.inputs = (subject, device)
+        self._empty = np.empty(0)
+        self._eye = np.eye(3)
+
+    def evaluate(self, t, x, u):
+        a, b = self.inputs
+        return self._empty, {"model_a.torque": u[a] + u[b]}
+
+    def partials(self, t, x, u) -> Partials:
+        return Partials(dy_du={"model_a.torque": {name: self._eye for name in self.inputs}})
