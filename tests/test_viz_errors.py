@@ -168,7 +168,7 @@ def test_plot_refuses_out_paths(run_dir, tmp_path, capsys):
 
 
 def test_plot_replaces_the_folder_as_a_whole_and_honours_the_umask(run_dir, tmp_path, capsys):
-    from sts_pin.viz.plots import BUILDERS
+    from sts_pin.viz.plots import FIGURES
     d = copy_run(run_dir, tmp_path / "run")
     figs = d / "figures"
     figs.mkdir()
@@ -181,7 +181,8 @@ def test_plot_replaces_the_folder_as_a_whole_and_honours_the_umask(run_dir, tmp_
         assert status == 0 and "wrote 12 files" in out
     finally:
         os.umask(old)
-    assert sorted(p.name for p in figs.iterdir()) == sorted(f"{n}{e}" for n in BUILDERS for e in (".png", ".svg"))
+    # the built-in figures; the optional ones (muscles, assistive device) skip a run without them
+    assert sorted(p.name for p in figs.iterdir()) == sorted(f"{n}{e}" for n in FIGURES for e in (".png", ".svg"))
     for p in (figs, tmp_path / "new", tmp_path / "new" / "deep", tmp_path / "new" / "deep" / "figs"):
         assert p.stat().st_mode & 0o777 == 0o750, p  # 0777 under umask 027, not mkdtemp's 0700
     assert (figs / "forces.png").stat().st_mode & 0o777 == 0o640
