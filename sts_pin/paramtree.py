@@ -310,4 +310,13 @@ def from_toml(text: str, where: str = "scenario") -> SimulationConfig:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ParameterError(f"{where}: not valid TOML ({exc})") from None
-    return from_dict(SimulationConfig, data)
+    subject = data.pop("subject", None)
+    config = from_dict(SimulationConfig, data)
+    if subject is not None:  # [subject]: scale the reference subject the other keys describe
+        if not isinstance(subject, dict) or set(subject) - {"height", "mass", "legs"}:
+            raise ParameterError("subject expects a table with height (m), mass (kg) and legs (1 or 2)")
+        from .subject import scale_subject
+        config = scale_subject(config, coerce(subject.get("height"), float | None, "subject.height"),
+                               coerce(subject.get("mass"), float | None, "subject.mass"),
+                               coerce(subject.get("legs"), int | None, "subject.legs"))
+    return config

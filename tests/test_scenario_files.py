@@ -42,3 +42,26 @@ def test_bad_scenarios(tmp_path, capsys, content, words):
     for w in words:
         assert w in err
     assert not (tmp_path / "never").exists()
+
+
+EXAMPLES = sorted((__import__("pathlib").Path(__file__).resolve().parents[1] / "examples" / "scenarios").glob("*.toml"))
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=[p.stem for p in EXAMPLES])
+def test_example_scenarios_load(path):
+    config = cli.load_config(str(path))
+    assert isinstance(config, SimulationConfig)
+
+
+def test_subject_table_scales_and_the_resolved_scenario_is_concrete(tmp_path):
+    from sts_pin.subject import scale_subject
+    text = "[subject]\nheight = 1.9\nmass = 95.0\n[model_a.seat]\nstiffness = 3e5\n"
+    config = from_toml(text)
+    base = cli.apply_override(SimulationConfig(), "model_a.seat.stiffness=3e5")
+    assert config == scale_subject(base, 1.9, 95.0)
+    resolved = to_toml(config)
+    assert "[subject]" not in resolved and from_toml(resolved) == config
+    with pytest.raises(Exception, match="subject expects a table"):
+        from_toml("[subject]\nheight = 1.9\nwidth = 2\n")
+    with pytest.raises(Exception, match=r"subject.height must be in \[1, 2.3\] m"):
+        from_toml("[subject]\nheight = 3.0\n")
