@@ -417,3 +417,42 @@ def test_custom_trajectory_example_leaves_no_temporary_folder(tmp_path):
     assert proc.returncode == 0, proc.stderr
     assert "custom COMB: onset" in proc.stdout and "refused:" in proc.stdout
     assert not list(tmp_path.iterdir())
+
+
+# -- properties -------------------------------------------------------------------------------
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+
+@settings(max_examples=200, deadline=None)
+@given(n=st.integers(3, 5000), dt=st.floats(1e-3, 2.0), speed=st.floats(0.05, 20.0),
+       t0=st.floats(-10.0, 10.0))
+def test_frame_indices_properties(n, dt, speed, t0):
+    from sts_pin.viz.meshcat_viz import MAX_FPS, MAX_FRAMES, frame_indices
+
+    t = t0 + dt * np.arange(n)
+    idx = frame_indices(t, speed)
+    playback = (t[-1] - t[0]) / speed
+    assert idx[0] == 0 and idx[-1] == n - 1
+    assert np.all(np.diff(idx) > 0)
+    bound = min(MAX_FRAMES, int(np.floor(playback * MAX_FPS + 1e-9)) + 1)
+    assert len(idx) <= min(n, max(2, bound))  # first and last always
+    if len(idx) < n:  # thinned: evenly spread, no playback gap wider than one step plus a sample
+        step = playback / (len(idx) - 1) if len(idx) > 1 else playback
+        assert np.diff(t[idx]).max() / speed <= step + dt / speed + 1e-9
+
+
+@settings(max_examples=300, deadline=None)
+@given(text=st.one_of(st.text(max_size=12), st.integers(-10**6, 10**6).map(str),
+                      st.floats(allow_nan=True, allow_infinity=True).map(repr)))
+def test_option_parsing_returns_a_value_in_range_or_refuses_naming_the_option(text):
+    from sts_pin.viz import cli
+
+    for parse, bounds in ((cli._int_option, cli._DPI_RANGE), (cli._float_option, cli._SPEED_RANGE)):
+        try:
+            value = parse("--opt", text, bounds)
+        except cli._Refused as exc:
+            assert str(exc).startswith("--opt ") and "\n" not in str(exc)
+        else:
+            assert bounds[0] <= value <= bounds[1] and np.isfinite(value)
