@@ -6,6 +6,9 @@ function that needs them is called.
 - :func:`plot_all` writes PNG and SVG figures into a folder (``sts-pin plot DIR``).
 - :func:`animate` plays the motion in meshcat, or writes a self-contained static HTML file
   (``sts-pin animate DIR [--html FILE]``).
+- :func:`load_run` reads an output folder, refusing truncated or corrupt files in one line
+  (:class:`RunFolderError`); output paths are checked and written atomically by
+  :mod:`sts_pin.viz.outputs`.
 
 Both take a :class:`~sts_pin.tables.Tables`, an object with a ``.tables()`` method (a
 :class:`~sts_pin.results.Result`), or the path of an output folder of ``sts-pin simulate``.
