@@ -360,8 +360,8 @@ def _with_muscles(**changes):
 
 
 @pytest.mark.parametrize("field,index,value,match", [
-    ("max_isometric_force", 7, 0.0, r"model_a\.muscles\.max_isometric_force\[soleus\] must be a finite number > 0"),
-    ("optimal_fiber_length", 5, -0.1, r"model_a\.muscles\.optimal_fiber_length\[vas_int\] must be a finite number > 0"),
+    ("max_isometric_force", 7, 0.0, r"model_a\.muscles\.max_isometric_force\[soleus\] must be in \(0, inf\]"),
+    ("optimal_fiber_length", 5, -0.1, r"model_a\.muscles\.optimal_fiber_length\[vas_int\] must be in \(0, inf\]"),
     ("pennation_angle_at_optimal", 0, 2.0, r"model_a\.muscles\.pennation_angle_at_optimal\[glut_max2\] must be in"),
 ])
 def test_bad_muscle_parameters_name_the_parameter(field, index, value, match):

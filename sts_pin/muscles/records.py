@@ -77,8 +77,6 @@ def muscle_summary(rec: dict | None, time: np.ndarray) -> dict | None:
 
 def shortfalls(short: np.ndarray, time: np.ndarray) -> dict:
     """Per joint: intervals where |demand − muscle torque| > SHORTFALL_TOLERANCE, and the peak."""
-    from ..summary import intervals
-
     out = {}
     for j, joint in enumerate(JOINTS):
         s = short[:, j]
@@ -88,3 +86,9 @@ def shortfalls(short: np.ndarray, time: np.ndarray) -> dict:
     out["note"] = ("demanded PID torque the muscles could not give (positive: more dorsiflexion / "
                    "extension / flexion was asked for than they reach), N m")
     return out
+
+
+def intervals(time: np.ndarray, mask: np.ndarray) -> list[tuple[float, float]]:
+    """[start, end] sample times of each run of consecutive True samples."""
+    idx = np.flatnonzero(np.diff(np.concatenate([[0], mask.astype(int), [0]])))
+    return [(float(time[a]), float(time[b - 1])) for a, b in zip(idx[::2], idx[1::2])]
