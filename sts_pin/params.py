@@ -240,7 +240,6 @@ MUSCLES = ("glut_max2", "psoas", "semimem", "rect_fem", "bifemsh", "vas_int", "m
            "tib_ant")
 """The nine muscles of ``squatToStand_3dof9musc.osim`` (OpenSim Moco), without the ``_r``."""
 MUSCLE_MODELS = ("none", "alternate-hill", "hill")
-TENDONS = ("rigid", "compliant")
 
 
 def _per_muscle(name: str, names: tuple, values: tuple, check) -> None:
@@ -253,6 +252,8 @@ def _per_muscle(name: str, names: tuple, values: tuple, check) -> None:
 @dataclass(frozen=True)
 class HillMuscleParameters:
     """The nine-muscle physiological musculotendon model (thesis §3.3; De Groote et al. 2016).
+
+    Rigid tendons (each tendon at its slack length); a compliant tendon is not implemented.
 
     Per-muscle tuples follow ``names``. Defaults are ``squatToStand_3dof9musc.osim``'s
     published values (Moco's squat-to-stand example). That model, like Table 1, is one leg
@@ -280,11 +281,6 @@ class HillMuscleParameters:
     """α_0 per muscle at l_opt, rad (.osim ``pennation_angle_at_optimal``)."""
     force_scale: float = 1.0
     """Multiplier of every F_max, dimensionless (1: the .osim's forces, already doubled)."""
-    tendon: str = "rigid"
-    """``rigid`` (fibre length from the joint angles) or ``compliant`` (normalised tendon force
-    as a state; De Groote 2016 tendon curve)."""
-    tendon_strain_at_one_norm_force: float = 0.049
-    """Tendon strain at F_max, dimensionless (Moco's refit of De Groote 2016)."""
     max_contraction_velocity: float = 10.0
     """v_max, optimal fibre lengths per second (De Groote 2016)."""
     fiber_damping: float = 0.01
@@ -324,9 +320,7 @@ class HillMuscleParameters:
                 raise ParameterError(f"{name} must be in [0, pi/2) rad, got {value!r}")
         _per_muscle(f"{p}.pennation_angle_at_optimal", self.names, self.pennation_angle_at_optimal, pennation)
         _positive(f"{p}.force_scale", self.force_scale)
-        if self.tendon not in TENDONS:
-            raise ParameterError(f"{p}.tendon must be one of {', '.join(TENDONS)}, got {self.tendon!r}")
-        for field_name in ("tendon_strain_at_one_norm_force", "max_contraction_velocity",
+        for field_name in ("max_contraction_velocity",
                            "activation_time_constant", "deactivation_time_constant",
                            "activation_smoothing", "regularisation"):
             _positive(f"{p}.{field_name}", getattr(self, field_name))

@@ -1,0 +1,85 @@
+"""Time the 4 s run with each muscle model beside the muscle-less one:
+``python benchmarks/bench_muscles.py [--repeats N] [--config FILE]``.
+
+For ``--muscles none``, ``alternate-hill`` and ``hill`` (LSODA, analytic/chained Jacobian,
+rtol = atol = 1e-6) it reports, in one run of the benchmark: the median solve time over N
+solves (default 5), the rhs and Jacobian calls counted by the system, microseconds per rhs and
+per Jacobian call at a mid-motion state, and the ratio of each solve time to the muscle-less
+one. A run that fails (the default motion with nine muscles cannot rise: its dorsiflexors fall
+short at seat-off) is timed up to its failure and says when it failed. ``--config`` runs
+another motion (e.g. ``examples/feasible.json``). Writes ``benchmarks/muscles_results.json``.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import statistics
+import time
+import timeit
+from pathlib import Path
+
+import numpy as np
+
+import sts_pin
+from sts_pin.params import MUSCLE_MODELS
+from sts_pin.simulate import SimulationError, build, solve
+
+
+def us_per_call(fn, *args, number=300) -> float:
+    return min(timeit.repeat(lambda: fn(*args), number=number, repeat=5)) / number * 1e6
+
+
+def bench(config, repeats: int) -> dict:
+    system, init = build(config)
+    times, stats, failed = [], None, None
+    for _ in range(repeats):
+        start = time.perf_counter()
+        try:
+            sol, stats = solve(system, init.x, config)
+        except SimulationError as exc:
+            failed = (str(exc), exc.time)
+            stats = {"nfev": system.n_rhs, "njev": system.n_jac}
+        times.append(time.perf_counter() - start)
+    # a mid-motion state: the muscle-less run's at t = 2 s, with this model's own start elsewhere
+    x = init.x.copy()
+    ref_system, ref_init = build(config.replace(muscles="none"))
+    ref, _ = solve(ref_system, ref_init.x, config.replace(muscles="none"))
+    mid = ref.y[:, np.searchsorted(ref.t, 2.0)]
+    for name in ("model_v", "model_a", "model_a.pid"):
+        x[system.layout.slices[name]] = mid[ref_system.layout.slices[name]]
+    return {"model": config.muscles, "median_solve_s": statistics.median(times),
+            "nfev": stats["nfev"], "njev": stats["njev"], "states": system.layout.size,
+            "us_per_rhs": us_per_call(system.rhs, 2.0, x),
+            "us_per_jacobian": us_per_call(system.jacobian, 2.0, x, number=50),
+            "failed": failed[0] if failed else None, "failed_at_s": failed[1] if failed else None}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--config", default=None, help="parameters of the motion (default: the default run)")
+    args = parser.parse_args()
+    base = sts_pin.SimulationConfig()
+    if args.config:
+        from sts_pin.cli import load_config
+        base = load_config(args.config)
+    rows = [bench(base.replace(muscles=m), args.repeats) for m in MUSCLE_MODELS]
+    ref = rows[0]["median_solve_s"]
+    print(f"{args.config or 'default'} motion, {base.solver.t_end:g} s, LSODA, rtol = atol = "
+          f"{base.solver.rtol:g}, median of {args.repeats} solves; {platform.processor() or platform.machine()}, "
+          f"Python {platform.python_version()}")
+    print(f"{'muscles':15s} {'states':>6s} {'solve s':>8s} {'x none':>7s} {'nfev':>6s} {'njev':>5s} "
+          f"{'us/rhs':>7s} {'us/jac':>7s}  note")
+    for r in rows:
+        r["ratio_to_none"] = r["median_solve_s"] / ref
+        note = f"FAILED at {r['failed_at_s']:.2f} s (timed to the failure)" if r["failed"] else ""
+        print(f"{r['model']:15s} {r['states']:6d} {r['median_solve_s']:8.3f} {r['ratio_to_none']:7.2f} "
+              f"{r['nfev']:6d} {r['njev']:5d} {r['us_per_rhs']:7.1f} {r['us_per_jacobian']:7.1f}  {note}")
+    out = Path(__file__).with_name("muscles_results.json")
+    out.write_text(json.dumps({"repeats": args.repeats, "config": args.config,
+                               "machine": platform.platform(), "rows": rows}, indent=2) + "\n")
+
+
+if __name__ == "__main__":
+    main()
