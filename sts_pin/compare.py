@@ -102,9 +102,12 @@ def angle_difference(runs: list[dict]) -> dict[str, dict[str, float]]:
         ref = next((r["result"] for r in runs if r["motion"] == motion and r["model"] == "none"), None)
         out[motion] = {}
         for r in runs:
-            if r["motion"] != motion or r["result"] is None or ref is None:
+            res = r["result"] if r["result"] is not None else r.get("before_failure")
+            if r["motion"] != motion or res is None or ref is None:
                 continue
-            out[motion][r["model"]] = float(np.degrees(np.abs(r["result"].angles_a - ref.angles_a)).max())
+            n = min(len(res.time), len(ref.time))     # a failed run: up to its last sample
+            key = r["model"] if r["result"] is not None else f"{r['model']} (until {res.time[n - 1]:.2f} s)"
+            out[motion][key] = float(np.degrees(np.abs(res.angles_a[:n] - ref.angles_a[:n])).max())
     return out
 
 
@@ -117,7 +120,12 @@ def table_rows(runs: list[dict]):
         cells = [joint, row, text]
         for r in runs:
             if r["result"] is None:
-                cells.append(f"failed at {r['fail_time']:.2f} s")
+                before = r.get("before_failure")
+                text = f"failed at {r['fail_time']:.2f} s"
+                if before is not None:
+                    value, t = peak(before.time, before.tau_net[:, j], sign)
+                    text += f" (until {before.time[-1]:.2f} s: {value:.1f} N m at {t:.2f} s)"
+                cells.append(text)
                 continue
             value, t = peak(r["result"].time, r["result"].tau_net[:, j], sign)
             if sign * value > 0:
@@ -143,6 +151,7 @@ def write_outputs(runs: list[dict], directory: Path) -> None:
                 value, t = peak(r["result"].time, r["result"].tau_net[:, JOINTS.index(joint)], sign)
                 w.writerow([r["motion"], r["model"], joint, row, tv, tt, f"{value:.10g}", f"{t:.10g}",
                             f"{diffs[r['motion']].get(r['model'], float('nan')):.10g}", ""])
+
     lines = ["# Table 7: peak net joint torques, thesis and this model", "",
              "Every column is model-A's **net joint torque** (eq 29-31: the drive, PID or muscles, "
              "minus physiological damping plus the cushions), N m; positive is ankle dorsiflexion, "

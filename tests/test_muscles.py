@@ -418,3 +418,34 @@ def test_cli_writes_muscles_csv(tmp_path):
     assert summary["parameters"]["muscles"] == "hill"
     # a run's summary repeats it, muscles included
     assert SimulationConfig.from_dict(summary["parameters"]).muscles == "hill"
+
+
+# -- the comparison (sts-pin compare) -------------------------------------------------------------
+
+def test_compare_writes_table7_with_the_thesis_column_first(tmp_path, default_run, alternate_run):
+    from sts_pin.compare import write_outputs
+    runs = [{"motion": "default", "model": "none", "result": default_run, "error": None},
+            {"motion": "default", "model": "alternate-hill", "result": alternate_run, "error": None}]
+    write_outputs(runs, tmp_path)
+    md = (tmp_path / "table7.md").read_text()
+    assert "net joint torque" in md and "eq 29-31" in md
+    header = next(line for line in md.splitlines() if line.startswith("| joint"))
+    assert header.split("|")[3].strip() == "thesis"
+    knee_ext = next(line for line in md.splitlines() if line.startswith("| knee | extension"))
+    assert "75 N m at 2.35 s" in knee_ext
+    peak = default_run.tau_net[:, 1].max()
+    assert f"{peak:.1f} N m" in knee_ext.split("|")[4]
+    assert "Largest joint-angle difference" in md and "alternate-hill" in md.split("Largest")[1]
+    with open(tmp_path / "table7.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == 2 * 6
+    diff = float(rows[-1]["max_angle_difference_from_none_deg"])
+    assert diff == pytest.approx(np.degrees(np.abs(alternate_run.angles_a - default_run.angles_a)).max())
+    assert (tmp_path / "figures" / "torque_profiles.png").stat().st_size > 10_000
+
+
+def test_compare_refuses_an_unknown_muscle_model(tmp_path, capsys):
+    from sts_pin.cli import main
+    assert main(["compare", "--out", str(tmp_path / "cmp"), "--muscles", "none,thelen"]) == 2
+    assert "unknown muscle model 'thelen'" in capsys.readouterr().err
+    assert not (tmp_path / "cmp").exists()
