@@ -7,7 +7,8 @@ solves (default 5), the rhs and Jacobian calls counted by the system, microsecon
 per Jacobian call at a mid-motion state, and the ratio of each solve time to the muscle-less
 one. A run that fails (the default motion with nine muscles cannot rise: its dorsiflexors fall
 short at seat-off) is timed up to its failure and says when it failed. ``--config`` runs
-another motion (e.g. ``examples/feasible.json``). Writes ``benchmarks/muscles_results.json``.
+another motion (e.g. ``examples/feasible.json``), ``--t-end`` a shorter span (e.g. 0.85 s, where the
+nine-muscle default run still meets its demand). Writes ``benchmarks/muscles_results*.json``.
 """
 from __future__ import annotations
 
@@ -45,7 +46,7 @@ def bench(config, repeats: int) -> dict:
     x = init.x.copy()
     ref_system, ref_init = build(config.replace(muscles="none"))
     ref, _ = solve(ref_system, ref_init.x, config.replace(muscles="none"))
-    mid = ref.y[:, np.searchsorted(ref.t, 2.0)]
+    mid = ref.y[:, min(np.searchsorted(ref.t, 2.0), ref.t.size - 1)]
     for name in ("model_v", "model_a", "model_a.pid"):
         x[system.layout.slices[name]] = mid[ref_system.layout.slices[name]]
     return {"model": config.muscles, "median_solve_s": statistics.median(times),
@@ -59,11 +60,15 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--config", default=None, help="parameters of the motion (default: the default run)")
+    parser.add_argument("--t-end", type=float, default=None, help="end of the runs, s (default: the motion's, 4 s)")
     args = parser.parse_args()
     base = sts_pin.SimulationConfig()
     if args.config:
         from sts_pin.cli import load_config
         base = load_config(args.config)
+    if args.t_end is not None:
+        import dataclasses
+        base = base.replace(solver=dataclasses.replace(base.solver, t_end=args.t_end))
     rows = [bench(base.replace(muscles=m), args.repeats) for m in MUSCLE_MODELS]
     ref = rows[0]["median_solve_s"]
     print(f"{args.config or 'default'} motion, {base.solver.t_end:g} s, LSODA, rtol = atol = "
@@ -76,7 +81,8 @@ def main() -> None:
         note = f"FAILED at {r['failed_at_s']:.2f} s (timed to the failure)" if r["failed"] else ""
         print(f"{r['model']:15s} {r['states']:6d} {r['median_solve_s']:8.3f} {r['ratio_to_none']:7.2f} "
               f"{r['nfev']:6d} {r['njev']:5d} {r['us_per_rhs']:7.1f} {r['us_per_jacobian']:7.1f}  {note}")
-    out = Path(__file__).with_name("muscles_results.json")
+    out = Path(__file__).with_name("muscles_results.json" if args.t_end is None else
+                                   f"muscles_results_{args.t_end:g}s.json")
     out.write_text(json.dumps({"repeats": args.repeats, "config": args.config,
                                "machine": platform.platform(), "rows": rows}, indent=2) + "\n")
 

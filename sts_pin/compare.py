@@ -124,7 +124,8 @@ def table_rows(runs: list[dict]):
                 text = f"failed at {r['fail_time']:.2f} s"
                 if before is not None:
                     value, t = peak(before.time, before.tau_net[:, j], sign)
-                    text += f" (until {before.time[-1]:.2f} s: {value:.1f} N m at {t:.2f} s)"
+                    text += (f" (until {before.time[-1]:.2f} s: {value:.1f} N m at {t:.2f} s)"
+                             if sign * value > 0 else f" (until {before.time[-1]:.2f} s: none)")
                 cells.append(text)
                 continue
             value, t = peak(r["result"].time, r["result"].tau_net[:, j], sign)
