@@ -449,3 +449,25 @@ def test_compare_refuses_an_unknown_muscle_model(tmp_path, capsys):
     assert main(["compare", "--out", str(tmp_path / "cmp"), "--muscles", "none,thelen"]) == 2
     assert "unknown muscle model 'thelen'" in capsys.readouterr().err
     assert not (tmp_path / "cmp").exists()
+
+
+def test_plot_adds_muscle_figures(tmp_path, alternate_run):
+    from sts_pin.viz.plots import plot_all
+    paths = plot_all(alternate_run, tmp_path)
+    names = {p.name for p in paths}
+    assert {"muscle_activation.png", "muscle_force.png"} <= names
+    assert (tmp_path / "muscle_activation.png").stat().st_size > 10_000
+
+
+def test_gto_feedback_keeps_the_static_start_and_changes_the_rise():
+    cfg = SimulationConfig(muscles="alternate-hill")
+    cfg = cfg.replace(solver=dataclasses.replace(cfg.solver, t_end=1.2), model_a=dataclasses.replace(
+        cfg.model_a, alternate_hill=AlternateHillParameters(gto_feedback_gain=1.0)))
+    system, init = sts_pin.build(cfg)
+    assert np.abs(system.rhs(0.0, init.x)).max() < 1e-9
+    with_fb = sts_pin.simulate(cfg)
+    without = sts_pin.simulate(cfg.replace(model_a=dataclasses.replace(
+        cfg.model_a, alternate_hill=AlternateHillParameters())))
+    diff = np.abs(with_fb.muscles["contractile_effort"] - without.muscles["contractile_effort"]).max()
+    assert diff > 1.0
+    assert with_fb.summary["max_com_tracking_error_m"] < 0.02
