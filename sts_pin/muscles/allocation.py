@@ -52,9 +52,11 @@ class ExcitationRule:
                 upper = upper | high
                 continue
             e = np.where(free, g, upper)
+            if free.all():
+                break
             # KKT at the bounds: release the worst wrongly held muscle, if any
             wrong = np.where(lower, g, np.where(upper, 1.0 - g, 0.0))
-            k = int(np.argmax(wrong))
+            k = int(wrong.argmax())
             if wrong[k] > 1e-12:
                 lower, upper = lower.copy(), upper.copy()
                 lower[k] = upper[k] = False
@@ -66,9 +68,9 @@ class ExcitationRule:
         return e, free, upper, lam
 
     def partials(self, G, b, e, free, upper, lam, dG, db):
-        """de/dp for directions p: dG (P × 3 × n) and db (P × 3); returns n × P."""
+        """(de/dp, de/db) for directions p: dG (P × 3 × n) and db (P × 3); n × P and n × 3."""
         Gf = G[:, free]
-        H = np.linalg.solve(Gf @ Gf.T + self._eye, np.eye(3))          # K⁻¹
+        H = np.linalg.inv(Gf @ Gf.T + self._eye)                     # K⁻¹
         dGf = dG[:, :, free]
         dc = db - dG[:, :, upper].sum(axis=2)                          # P × 3
         ef = e[free]
@@ -77,11 +79,6 @@ class ExcitationRule:
         def_ = np.einsum("pjf,j->fp", dGf, lam) + Gf.T @ H @ inner.T
         out = np.zeros((self.n, db.shape[0]))
         out[free] = def_
-        return out
-
-    def demand_partials(self, G, free):
-        """de/db, n × 3."""
-        Gf = G[:, free]
-        out = np.zeros((self.n, 3))
-        out[free] = Gf.T @ np.linalg.solve(Gf @ Gf.T + self._eye, np.eye(3))
-        return out
+        de_db = np.zeros((self.n, 3))
+        de_db[free] = Gf.T @ H
+        return out, de_db

@@ -49,6 +49,12 @@ class HillMuscles:
         self._h2 = self.height ** 2
         self._fcos_scale = self.fmax
         self.passive_scale = p.passive_force_scale
+        # folded constants of the rhs path: s·f_PE(l) = pe_scale·exp(pe_rate·l) + pe_shift
+        self._inv_lopt = 1.0 / self.lopt
+        self._neg_inv_vscale = -1.0 / self.vscale
+        self._pe_rate = curves.K_PE / curves.E0_PE
+        self._pe_scale = self.passive_scale * np.exp(-self._pe_rate) / curves._PE_DENOM
+        self._pe_shift = -self.passive_scale * curves._PE_OFFSET / curves._PE_DENOM
         self.rule = ExcitationRule(n, p.regularisation)
         self._act = (p.activation_time_constant, p.deactivation_time_constant, p.activation_smoothing)
 
@@ -105,11 +111,25 @@ class HillMuscles:
 
     # -- component interface ---------------------------------------------------------------
     def evaluate(self, t, a, u):
-        m = self.mechanics(u[_Q], u[_V], derivative=False)
-        G, b = self.allocation_problem(m, u[_DEMAND])
-        e = self.rule.solve(G, b)[0]
+        # the rhs path: :meth:`mechanics` with its constants folded and no partials
+        L, R = self.geometry.length_and_moment_arms(u[_Q])
+        w = L - self.slack
+        lm = np.sqrt(self._h2 + w * w)
+        cos = w / lm
+        ln = np.minimum(np.maximum(lm * self._inv_lopt, LN_MIN), LN_MAX)
+        vn = (R @ u[_V]) * cos * self._neg_inv_vscale
+        col = ln[:, None]
+        z = (col - curves.B2) / (curves.B3 + curves.B4 * col)
+        fl = np.exp(-0.5 * z * z) @ curves.B1
+        fv = curves.D1 * np.arcsinh(curves.D2 * vn + curves.D3) + curves.D4
+        k = self._fcos_scale * cos
+        active = k * fl * fv
+        passive = k * (self._pe_scale * np.exp(self._pe_rate * ln) + self._pe_shift
+                       + self.params.fiber_damping * vn)
+        RT = R.T
+        e = self.rule.solve(RT * active, u[_DEMAND] - RT @ passive)[0]
         rate = curves.activation_rate_value(e, a, *self._act)
-        return rate, {"muscles.torque": m["R"].T @ self.forces(a, m)}
+        return rate, {"muscles.torque": RT @ (active * a + passive)}
 
     def partials(self, t, a, u) -> Partials:
         q, v, demand = u[_Q], u[_V], u[_DEMAND]
@@ -129,8 +149,7 @@ class HillMuscles:
         # G = Rᵀ diag(A), b = τ_d − Rᵀ P
         dG = np.einsum("pij,i->pji", dRk, active) + np.einsum("ij,ip->pji", R, dA)
         db = -(np.einsum("pij,i->pj", dRk, passive) + np.einsum("ij,ip->pj", R, dP))
-        de = self.rule.partials(G, b, e, free, upper, lam, dG, db)     # n × 6
-        de_dd = self.rule.demand_partials(G, free)                    # n × 3
+        de, de_dd = self.rule.partials(G, b, e, free, upper, lam, dG, db)   # n × 6, n × 3
         _, ra_e, ra_a = curves.activation_rate(e, a, *self._act)
         F = self.forces(a, m)
         dF = dA * a[:, None] + dP                                     # n × 6
