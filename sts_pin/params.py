@@ -253,7 +253,8 @@ def _per_muscle(name: str, names: tuple, values: tuple, check) -> None:
 class HillMuscleParameters:
     """The nine-muscle physiological musculotendon model (thesis §3.3; De Groote et al. 2016).
 
-    Rigid tendons (each tendon at its slack length); a compliant tendon is not implemented.
+    ``tendon`` chooses rigid tendons (each at its slack length) or compliant ones (normalised
+    tendon force as a state; De Groote 2016's tendon curve).
 
     Per-muscle tuples follow ``names``. Defaults are ``squatToStand_3dof9musc.osim``'s
     published values (Moco's squat-to-stand example). That model, like Table 1, is one leg
@@ -281,6 +282,11 @@ class HillMuscleParameters:
     """α_0 per muscle at l_opt, rad (.osim ``pennation_angle_at_optimal``)."""
     force_scale: float = 1.0
     """Multiplier of every F_max, dimensionless (1: the .osim's forces, already doubled)."""
+    tendon: str = "rigid"
+    """``rigid`` (fibre length from the joint angles) or ``compliant`` (normalised tendon force
+    as a state, ``muscles.tendon_force[<name>]``; sts_pin/muscles/compliant.py)."""
+    tendon_strain_at_one_norm_force: float = 0.049
+    """Tendon strain at F_max (compliant tendon), dimensionless (Moco's refit of De Groote 2016)."""
     max_contraction_velocity: float = 10.0
     """v_max, optimal fibre lengths per second (De Groote 2016)."""
     fiber_damping: float = 0.01
@@ -320,7 +326,9 @@ class HillMuscleParameters:
                 raise ParameterError(f"{name} must be in [0, pi/2) rad, got {value!r}")
         _per_muscle(f"{p}.pennation_angle_at_optimal", self.names, self.pennation_angle_at_optimal, pennation)
         _positive(f"{p}.force_scale", self.force_scale)
-        for field_name in ("max_contraction_velocity",
+        if self.tendon not in ("rigid", "compliant"):
+            raise ParameterError(f"{p}.tendon must be rigid or compliant, got {self.tendon!r}")
+        for field_name in ("tendon_strain_at_one_norm_force", "max_contraction_velocity",
                            "activation_time_constant", "deactivation_time_constant",
                            "activation_smoothing", "regularisation"):
             _positive(f"{p}.{field_name}", getattr(self, field_name))

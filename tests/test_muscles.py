@@ -471,3 +471,51 @@ def test_gto_feedback_keeps_the_static_start_and_changes_the_rise():
     diff = np.abs(with_fb.muscles["contractile_effort"] - without.muscles["contractile_effort"]).max()
     assert diff > 1.0
     assert with_fb.summary["max_com_tracking_error_m"] < 0.02
+
+
+# -- compliant tendons ----------------------------------------------------------------------------
+
+def _compliant_config(**solver):
+    cfg = SimulationConfig(muscles="hill")
+    return cfg.replace(model_a=dataclasses.replace(
+        cfg.model_a, muscles=dataclasses.replace(cfg.model_a.muscles, tendon="compliant")),
+        solver=dataclasses.replace(cfg.solver, **solver))
+
+
+def test_compliant_tendon_start_is_in_balance():
+    system, init = sts_pin.build(_compliant_config())
+    assert "muscles.tendon_force[soleus]" in system.layout.labels
+    assert np.abs(system.rhs(0.0, init.x)).max() < 1e-4
+    mus = system.muscles
+    own = init.x[system.layout.slices["muscles"]]
+    q = init.q
+    rec = mus.record(own, q, np.zeros(3), init.static_torque)
+    np.testing.assert_allclose(rec["torque"], init.static_torque, atol=1e-4)
+    # the tendon is stretched by the De Groote curve for its force: 4.9 % at F_max
+    ft = own[mus.n:]
+    strain = rec["tendon_length"] / mus.slack - 1.0
+    np.testing.assert_allclose(curves.tendon_force_length(1.0 + strain)[0], ft, atol=1e-12)
+    assert np.all(strain[ft > 0.01] > 0)
+
+
+def test_compliant_tendon_chained_jacobian_matches_finite_differences():
+    system, init = sts_pin.build(_compliant_config())
+    x = init.x.copy()
+    lay = system.layout
+    x[lay.slices["model_a"]] += np.array([0.02, -0.03, 0.04, 0.3, -0.5, 0.6])
+    own = lay.slices["muscles"]
+    x[own] = x[own] * 1.05 + 0.02
+    for t in (0.0, 1.3):
+        J = system.jacobian(t, x)
+        J_fd = fd_jacobian(lambda y: system.rhs(t, y), x, h=1e-7)
+        scale = np.abs(J_fd).max(axis=1, keepdims=True) + 1.0
+        np.testing.assert_allclose(J / scale, J_fd / scale, atol=2e-6)
+
+
+def test_compliant_tendons_destabilise_table6_pid_at_the_start():
+    """A measured property (docs/MUSCLES.md): the static seated start with compliant tendons is
+    unstable under Table 6's PID gains, the rigid-tendon one is not."""
+    system, init = sts_pin.build(_compliant_config())
+    assert np.linalg.eigvals(system.jacobian(0.0, init.x)).real.max() > 10.0
+    system, init = sts_pin.build(SimulationConfig(muscles="hill"))
+    assert np.linalg.eigvals(system.jacobian(0.0, init.x)).real.max() < 1e-6

@@ -16,6 +16,9 @@ from ..params import SimulationConfig
 def make_actuator(config: SimulationConfig):
     """The muscle component of ``config.muscles``, or None for ``none`` (PID torque)."""
     if config.muscles == "hill":
+        if config.model_a.muscles.tendon == "compliant":
+            from .compliant import CompliantHillMuscles
+            return CompliantHillMuscles(config.model_a.muscles)
         from .hill import HillMuscles
         return HillMuscles(config.model_a.muscles)
     if config.muscles == "alternate-hill":
