@@ -360,8 +360,8 @@ def _with_muscles(**changes):
 
 
 @pytest.mark.parametrize("field,index,value,match", [
-    ("max_isometric_force", 7, 0.0, r"model_a\.muscles\.max_isometric_force\[soleus\] must be a finite number > 0"),
-    ("optimal_fiber_length", 5, -0.1, r"model_a\.muscles\.optimal_fiber_length\[vas_int\] must be a finite number > 0"),
+    ("max_isometric_force", 7, 0.0, r"model_a\.muscles\.max_isometric_force\[soleus\] must be in \(0, inf\]"),
+    ("optimal_fiber_length", 5, -0.1, r"model_a\.muscles\.optimal_fiber_length\[vas_int\] must be in \(0, inf\]"),
     ("pennation_angle_at_optimal", 0, 2.0, r"model_a\.muscles\.pennation_angle_at_optimal\[glut_max2\] must be in"),
 ])
 def test_bad_muscle_parameters_name_the_parameter(field, index, value, match):
@@ -418,3 +418,104 @@ def test_cli_writes_muscles_csv(tmp_path):
     assert summary["parameters"]["muscles"] == "hill"
     # a run's summary repeats it, muscles included
     assert SimulationConfig.from_dict(summary["parameters"]).muscles == "hill"
+
+
+# -- the comparison (sts-pin compare) -------------------------------------------------------------
+
+def test_compare_writes_table7_with_the_thesis_column_first(tmp_path, default_run, alternate_run):
+    from sts_pin.compare import write_outputs
+    runs = [{"motion": "default", "model": "none", "result": default_run, "error": None},
+            {"motion": "default", "model": "alternate-hill", "result": alternate_run, "error": None}]
+    write_outputs(runs, tmp_path)
+    md = (tmp_path / "table7.md").read_text()
+    assert "net joint torque" in md and "eq 29-31" in md
+    header = next(line for line in md.splitlines() if line.startswith("| joint"))
+    assert header.split("|")[3].strip() == "thesis"
+    knee_ext = next(line for line in md.splitlines() if line.startswith("| knee | extension"))
+    assert "75 N m at 2.35 s" in knee_ext
+    peak = default_run.tau_net[:, 1].max()
+    assert f"{peak:.1f} N m" in knee_ext.split("|")[4]
+    assert "Largest joint-angle difference" in md and "alternate-hill" in md.split("Largest")[1]
+    with open(tmp_path / "table7.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == 2 * 6
+    diff = float(rows[-1]["max_angle_difference_from_none_deg"])
+    assert diff == pytest.approx(np.degrees(np.abs(alternate_run.angles_a - default_run.angles_a)).max())
+    assert (tmp_path / "figures" / "torque_profiles.png").stat().st_size > 10_000
+
+
+def test_compare_refuses_an_unknown_muscle_model(tmp_path, capsys):
+    from sts_pin.cli import main
+    assert main(["compare", "--out", str(tmp_path / "cmp"), "--muscles", "none,thelen"]) == 2
+    assert "unknown muscle model 'thelen'" in capsys.readouterr().err
+    assert not (tmp_path / "cmp").exists()
+
+
+def test_plot_adds_muscle_figures(tmp_path, alternate_run):
+    from sts_pin.viz.plots import plot_all
+    paths = plot_all(alternate_run, tmp_path)
+    names = {p.name for p in paths}
+    assert {"muscle_activation.png", "muscle_force.png"} <= names
+    assert (tmp_path / "muscle_activation.png").stat().st_size > 10_000
+
+
+def test_gto_feedback_keeps_the_static_start_and_changes_the_rise():
+    cfg = SimulationConfig(muscles="alternate-hill")
+    cfg = cfg.replace(solver=dataclasses.replace(cfg.solver, t_end=1.2), model_a=dataclasses.replace(
+        cfg.model_a, alternate_hill=AlternateHillParameters(gto_feedback_gain=1.0)))
+    system, init = sts_pin.build(cfg)
+    assert np.abs(system.rhs(0.0, init.x)).max() < 1e-9
+    with_fb = sts_pin.simulate(cfg)
+    without = sts_pin.simulate(cfg.replace(model_a=dataclasses.replace(
+        cfg.model_a, alternate_hill=AlternateHillParameters())))
+    diff = np.abs(with_fb.muscles["contractile_effort"] - without.muscles["contractile_effort"]).max()
+    assert diff > 1.0
+    assert with_fb.summary["max_com_tracking_error_m"] < 0.02
+
+
+# -- compliant tendons ----------------------------------------------------------------------------
+
+def _compliant_config(**solver):
+    cfg = SimulationConfig(muscles="hill")
+    return cfg.replace(model_a=dataclasses.replace(
+        cfg.model_a, muscles=dataclasses.replace(cfg.model_a.muscles, tendon="compliant")),
+        solver=dataclasses.replace(cfg.solver, **solver))
+
+
+def test_compliant_tendon_start_is_in_balance():
+    system, init = sts_pin.build(_compliant_config())
+    assert "muscles.tendon_force[soleus]" in system.layout.labels
+    assert np.abs(system.rhs(0.0, init.x)).max() < 1e-4
+    mus = system.muscles
+    own = init.x[system.layout.slices["muscles"]]
+    q = init.q
+    rec = mus.record(own, q, np.zeros(3), init.static_torque)
+    np.testing.assert_allclose(rec["torque"], init.static_torque, atol=1e-4)
+    # the tendon is stretched by the De Groote curve for its force: 4.9 % at F_max
+    ft = own[mus.n:]
+    strain = rec["tendon_length"] / mus.slack - 1.0
+    np.testing.assert_allclose(curves.tendon_force_length(1.0 + strain)[0], ft, atol=1e-12)
+    assert np.all(strain[ft > 0.01] > 0)
+
+
+def test_compliant_tendon_chained_jacobian_matches_finite_differences():
+    system, init = sts_pin.build(_compliant_config())
+    x = init.x.copy()
+    lay = system.layout
+    x[lay.slices["model_a"]] += np.array([0.02, -0.03, 0.04, 0.3, -0.5, 0.6])
+    own = lay.slices["muscles"]
+    x[own] = x[own] * 1.05 + 0.02
+    for t in (0.0, 1.3):
+        J = system.jacobian(t, x)
+        J_fd = fd_jacobian(lambda y: system.rhs(t, y), x, h=1e-7)
+        scale = np.abs(J_fd).max(axis=1, keepdims=True) + 1.0
+        np.testing.assert_allclose(J / scale, J_fd / scale, atol=2e-6)
+
+
+def test_compliant_tendons_destabilise_table6_pid_at_the_start():
+    """A measured property (docs/MUSCLES.md): the static seated start with compliant tendons is
+    unstable under Table 6's PID gains, the rigid-tendon one is not."""
+    system, init = sts_pin.build(_compliant_config())
+    assert np.linalg.eigvals(system.jacobian(0.0, init.x)).real.max() > 10.0
+    system, init = sts_pin.build(SimulationConfig(muscles="hill"))
+    assert np.linalg.eigvals(system.jacobian(0.0, init.x)).real.max() < 1e-6
