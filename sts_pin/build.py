@@ -8,6 +8,7 @@ import numpy as np
 from .body import Body
 from .control.pid import JointPID
 from .elements.assist import Assist, TorqueSum
+from .control.seat_plan import SeatPlan
 from .elements.seat import Seat
 from .models import ModelA, ModelV
 from .muscles import make_actuator
@@ -29,6 +30,8 @@ class InitialState:
     """Static sag of COM-V below COMB(t0), M g / C_P, m."""
     seat_force: float
     seat_height: float | None
+    seat_off_planned: float | None
+    """Planned seat-off time of the CNS (model_v.seat_plan), s; None without a plan."""
     hip_x: float
     """x of the hip joint centre at t0 (where the seat is), m."""
     static_torque: np.ndarray
@@ -45,7 +48,7 @@ def assemble(model_v: ModelV, model_a: ModelA, pid: JointPID, trajectory, actuat
     device → model-A (driven by the subject's torque plus the device's)."""
     torque = "model_a.pid.torque" if actuator is None else actuator.torque_output
     components = [ComSource(trajectory),
-                  BodyComponent(model_v, ("comb.position", "comb.velocity")),
+                  BodyComponent(model_v, ("comb.position", "comb.velocity"), pass_time=True),
                   pid]
     if actuator is not None:
         components.append(actuator)
@@ -58,8 +61,29 @@ def assemble(model_v: ModelV, model_a: ModelA, pid: JointPID, trajectory, actuat
     return System(components, layout_order=components[:2] + [body_a, pid] + components[3:-1])
 
 
-def build(config: SimulationConfig) -> tuple[System, InitialState]:
-    """The system and its static initial state for ``config``."""
+def _seat_plan(config: SimulationConfig, trajectory, seat_height: float, seat_force: float,
+               hip_jy: np.ndarray):
+    """The CNS's seat-off plan (issue 7), or None when it is off."""
+    plan = config.model_v.seat_plan
+    if not plan.enabled:
+        return None
+    # the movement: the COMB's own span (a CSV's: from its first row to its last moving one)
+    t_off = trajectory.t_start + plan.seat_off_fraction * (trajectory.movement_end - trajectory.t_start)
+    if t_off - plan.unloading_duration < 0.0:
+        raise ParameterError(
+            f"model_v.seat_plan.unloading_duration must be <= the planned seat-off time "
+            f"{t_off:.3f} s (the start is static), got {plan.unloading_duration:g}")
+    kp = np.array(config.model_a.pid.kp)
+    compliance = float(np.sum(hip_jy ** 2 / kp)) if np.all(kp > 0) else 0.0
+    return SeatPlan(plan, t_off, config.model_a.seat, seat_height, seat_force, compliance)
+
+
+def build(config: SimulationConfig, checks: bool = True) -> tuple[System, InitialState]:
+    """The system and its static initial state for ``config``.
+
+    ``checks=False`` (the tuner) skips the COMB reachability check: an unreachable COMB stops the
+    solve at a cushion's maximum deformation anyway.
+    """
     trajectory = make_trajectory(config.trajectory, config.trajectory_csv, config.solver.t_end,
                                  config.trajectory_csv_sha256)
     body_v, body_a = Body(config.body), Body(config.body)
@@ -74,7 +98,8 @@ def build(config: SimulationConfig) -> tuple[System, InitialState]:
     dmax = model_v.cushion.max_deformation
     with np.errstate(all="ignore"):  # absurd bodies make the IK overflow: they fail as errors
         seated, family = _seated_posture(body_v, target, lo_v, hi_v, config, comb0, sag)
-        _check_trajectory(body_v, trajectory, config, lo_v - dmax, hi_v + dmax, seated.q)
+        if checks:
+            _check_trajectory(body_v, trajectory, config, lo_v - dmax, hi_v + dmax, seated.q)
 
     q0 = seated.q
     model_a = ModelA(body_a, config.model_a, seat=None)
@@ -92,6 +117,7 @@ def build(config: SimulationConfig) -> tuple[System, InitialState]:
         seat_height = float(hip[1] + seat_force / config.model_a.seat.stiffness)
         model_a.seat = Seat(config.model_a.seat, seat_height)
         hold = hold - jy * seat_force
+        model_v.seat_plan = _seat_plan(config, trajectory, seat_height, seat_force, jy)
     actuator = make_actuator(config)
     system = assemble(model_v, model_a, pid, trajectory, actuator, assist)
     parts = {model_v.name: np.concatenate([q0, np.zeros(3)]),
@@ -102,8 +128,9 @@ def build(config: SimulationConfig) -> tuple[System, InitialState]:
     x0 = system.layout.pack(parts)
     start_acc = float(np.abs(system.rhs(0.0, x0)).max())
     system.n_rhs = 0
-    return system, InitialState(x0, q0, seated.residual, sag, seat_force, seat_height, float(hip[0]),
-                                hold + device, family, start_acc)
+    planned = model_v.seat_plan.seat_off_time if model_v.seat_plan is not None else None
+    return system, InitialState(x0, q0, seated.residual, sag, seat_force, seat_height, planned,
+                                float(hip[0]), hold + device, family, start_acc)
 
 
 def _seated_posture(body, target, lo, hi, config: SimulationConfig, comb0, sag):

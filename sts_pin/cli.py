@@ -256,7 +256,7 @@ def build_parser() -> argparse.ArgumentParser:
                      help="COMB from a time,x,y file (s, m) covering 0 to t-end, at rest at both ends")
     sim.add_argument("--ankle-deg", type=float, default=None,
                      help="seated ankle angle that picks the initial posture (default 90; with the "
-                          "thesis's body and COMB the seated postures run from 83.94 to 90)")
+                          "thesis's body and COMB the seated postures run from 84.07 to 90)")
     sim.add_argument("--height", type=float, default=None,
                      help="scale the body to a subject this tall, m (1.0-2.3; the thesis's: 1.72)")
     sim.add_argument("--mass", type=float, default=None,
@@ -305,6 +305,8 @@ def build_parser() -> argparse.ArgumentParser:
     register(sub)
     from .compare import register as register_compare
     register_compare(sub)
+    from .tune import register as register_tune
+    register_tune(sub)
     return parser
 
 

@@ -69,8 +69,11 @@ class BodyComponent:
     ``acceleration_partials``). Model-V's inputs (COMB) depend on time only.
     """
 
-    def __init__(self, model, inputs: tuple[str, ...], torque_input: str | None = None):
+    def __init__(self, model, inputs: tuple[str, ...], torque_input: str | None = None,
+                 pass_time: bool = False):
         self.model = model
+        self.pass_time = pass_time
+        """Also pass t, last, to the model (model-V's seat plan is a function of time)."""
         self.name = model.name
         self.state_labels = model.state_labels
         self.inputs = tuple(inputs)
@@ -81,16 +84,20 @@ class BodyComponent:
         self._jac = np.zeros((6, 6))
         self._jac[_Q, _V] = np.eye(3)
 
+    def _args(self, t, u):
+        args = [u[name] for name in self.inputs]
+        return args + [t] if self.pass_time else args
+
     def evaluate(self, t, x, u):
         q, v = x[_Q], x[_V]
         dx = self._dx.copy()
         dx[_Q] = v
-        dx[_V] = self.model.acceleration(q, v, *(u[name] for name in self.inputs))
+        dx[_V] = self.model.acceleration(q, v, *self._args(t, u))
         return dx, {}
 
     def partials(self, t, x, u) -> Partials:
         q, v = x[_Q], x[_V]
-        parts = self.model.acceleration_partials(q, v, *(u[name] for name in self.inputs))
+        parts = self.model.acceleration_partials(q, v, *self._args(t, u))
         jac = self._jac.copy()
         jac[_V, _Q], jac[_V, _V] = parts[0], parts[1]
         out = Partials(dx_dx=jac)

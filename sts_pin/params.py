@@ -82,7 +82,7 @@ class Link:
     length: float
     """Length from the link origin to the next joint along body x, m (Table 1)."""
     com_x: float
-    """Centre of mass along body x from the link origin, m (Dumas & Wojtusch 2017; DESIGN.md §2)."""
+    """Centre of mass along body x from the link origin, m (Dumas et al. 2007 Table 2; DESIGN.md §2)."""
     inertia: tuple[float, float, float, float, float, float]
     """(Ixx, Iyy, Izz, Ixy, Ixz, Iyz) about the COM in the body frame, kg m² (Table 1)."""
 
@@ -101,14 +101,19 @@ class Link:
 
 
 # Table 1. Masses are Dumas (2007) male fractions of a 72.6 kg subject: the chain is the HAT on
-# ONE leg (DESIGN.md §2). COM positions: shank and thigh COM 0.433 L from their distal joint
-# (knee, hip), HAT COM 0.262 m from the hip, foot COM at mid-length on the ground; with these the
-# upright four-link COM lands on the thesis's final COMB (see tests/test_body.py).
+# ONE leg (DESIGN.md §2). COM positions (Table 1 gives none) from Dumas, Chèze & Verriest 2007
+# (J Biomech 40:543, Table 2, males), as the thesis's Dumas & Wojtusch 2017 tabulate them: shank
+# COM 41.0 % of its length from the knee (0.590 L from the ankle, the link origin), thigh COM
+# 42.9 % from the hip (0.571 L from the knee); their small offsets off the segment axis are
+# dropped (a link has only an along-axis COM). The HAT COM, 0.2610 m from the hip, is refitted so
+# that the thesis's final COMB (0.0973, 0.9574) m (§6.1) is reached with straight legs (ankle 90°,
+# knee 0°) and the trunk leaning 3.4° (hip flexion); the foot COM is taken at mid-link on the
+# ground. See tests/test_body.py.
 TABLE1_LINKS = (
     Link("foot", 0.87, 0.11, 0.055, (5.2e-4, 0.002, 0.002, 1.9e-4, -1.3e-4, 3.1e-5)),
-    Link("shank", 3.48, 0.44, 0.567 * 0.44, (0.0067, 0.05, 0.05, -0.001, -0.001, 2.6e-4)),
-    Link("thigh", 8.92, 0.385, 0.567 * 0.385, (0.02, 0.11, 0.11, 0.006, 0.006, 5.29e-4)),
-    Link("hat", 46.17, 0.83, 0.262, (0.64, 2.58, 2.25, -0.03, 3.8e-4, 0.002)),
+    Link("shank", 3.48, 0.44, 0.590 * 0.44, (0.0067, 0.05, 0.05, -0.001, -0.001, 2.6e-4)),
+    Link("thigh", 8.92, 0.385, 0.571 * 0.385, (0.02, 0.11, 0.11, 0.006, 0.006, 5.29e-4)),
+    Link("hat", 46.17, 0.83, 0.2610, (0.64, 2.58, 2.25, -0.03, 3.8e-4, 0.002)),
 )
 
 
@@ -193,6 +198,44 @@ class CushionParameters:
 
 
 @dataclass(frozen=True)
+class SeatPlanParameters:
+    """The CNS's planned seat-off (issue 7; not in the thesis): while seated, model-V places its
+    hip height with a second PD along a planned unloading profile (:mod:`sts_pin.control.seat_plan`)."""
+
+    enabled: bool = True
+    """Plan the seat-off (used only when the seat is on); off gives the core's seat-off by drift."""
+    seat_off_fraction: float = 0.15
+    """Planned seat-off as a fraction of ``trajectory.duration`` after ``trajectory.start_time``,
+    dimensionless (0.15 ≈ 0.97 s, where the default path left the seat before the plan existed)."""
+    unloading_duration: float = 0.4
+    """Time over which the planned seat load falls from its t0 share to 0, ending at seat-off, s."""
+    lift_speed: float = 0.1
+    """Speed at which the planned hip rises after seat-off, m/s."""
+    lift_ramp: float = 0.1
+    """Time to reach ``lift_speed`` after seat-off (constant acceleration; C¹ target), s."""
+    release_duration: float = 0.2
+    """Time after seat-off over which the hip PD's gain falls smoothly from 1 to 0, s."""
+    sag_compensation: float = 0.5
+    """Fraction of model-A's static sag c_A (F0 − F_p) under the load the legs take over (c_A from
+    the PID gains, Table 6) by which the planned hip is raised, dimensionless in [0, 1.5]; it makes
+    model-A's seat force follow the plan whatever the seat's stiffness (a learned value)."""
+    stiffness: float = 1e6
+    """Hip PD stiffness, N/m (default: C_P of the COM PD, §6.1)."""
+    damping: float = 1e5
+    """Hip PD damping, N s/m (default: R_D of the COM PD, §6.1)."""
+
+    def __post_init__(self) -> None:
+        _in_range("seat_off_fraction", self.seat_off_fraction, 0.0, 0.95, lo_open=True)
+        _positive("unloading_duration", self.unloading_duration, 5.0, "s")
+        _non_negative("lift_speed", self.lift_speed, 2.0, "m/s")
+        _positive("lift_ramp", self.lift_ramp, 2.0, "s")
+        _positive("release_duration", self.release_duration, 5.0, "s")
+        _in_range("sag_compensation", self.sag_compensation, 0.0, 1.5)
+        _positive("stiffness", self.stiffness, 1e9, "N/m")
+        _non_negative("damping", self.damping, 1e8, "N s/m")
+
+
+@dataclass(frozen=True)
 class ModelVParameters:
     """The virtual body (CNS) of thesis §4.6, §5.2: COM PD, learned damping, model-V limits."""
 
@@ -204,6 +247,7 @@ class ModelVParameters:
     """R3 of (ankle, knee, hip), N m s/rad (eq 16, §6.1)."""
     limits: JointLimits = TABLE5_MODEL_V
     cushion: CushionParameters = CushionParameters()
+    seat_plan: SeatPlanParameters = SeatPlanParameters()
 
     def __post_init__(self) -> None:
         _positive("com_stiffness", self.com_stiffness, 1e8, "N/m")
@@ -444,6 +488,14 @@ class TrajectoryParameters:
     """Fractions of ``duration`` over which x moves, dimensionless."""
     y_window: tuple[float, float] = (0.1, 1.0)
     """Fractions of ``duration`` over which y moves, dimensionless."""
+    shape: str = "quintic"
+    """``"quintic"``: the core's minimum-jerk quintic per axis (the path of every earlier result);
+    ``"knots"``: a monotone C¹ cubic through ``x_knots``/``y_knots`` (issue 7, learned by ``sts-pin tune``)."""
+    x_knots: tuple[float, ...] = ()
+    """For ``shape="knots"``: progress of x from start (0) to end (1) at equally spaced times inside
+    ``x_window``, dimensionless, non-decreasing in [0, 1] (empty: a smooth S)."""
+    y_knots: tuple[float, ...] = ()
+    """As ``x_knots``, for y inside ``y_window``."""
 
     def __post_init__(self) -> None:
         for name, point in (("start", self.start), ("end", self.end)):
@@ -452,7 +504,7 @@ class TrajectoryParameters:
             _in_range(f"{name}[x]", point[0], -2.0, 2.0, "m")
             _in_range(f"{name}[y]", point[1], 0.0, 3.0, "m")
         _non_negative("start_time", self.start_time, 600.0, "s")
-        _positive("duration", self.duration, 600.0, "s")
+        _in_range("duration", self.duration, 0.05, 600.0, "s")  # a window must span time
         for name, window in (("x_window", self.x_window), ("y_window", self.y_window)):
             if not isinstance(window, tuple) or len(window) != 2:
                 raise ParameterError(f"{name} needs (start, end) as fractions of the duration")
@@ -461,6 +513,15 @@ class TrajectoryParameters:
             a, b = window
             if not (0.0 <= a < b <= 1.0):
                 raise ParameterError(f"{name} must satisfy 0 <= start < end <= 1, got ({a:g}, {b:g})")
+        if self.shape not in ("quintic", "knots"):
+            raise ParameterError(f"shape must be 'quintic' or 'knots', got {self.shape!r}")
+        for name, knots in (("x_knots", self.x_knots), ("y_knots", self.y_knots)):
+            if not isinstance(knots, tuple) or len(knots) > 8:
+                raise ParameterError(f"{name} must be a tuple of at most 8 progress values")
+            previous = 0.0
+            for i, value in enumerate(knots):
+                _in_range(f"{name}[{i}]", value, previous, 1.0)
+                previous = value
 
 
 @dataclass(frozen=True)
@@ -476,14 +537,34 @@ class InitialPosture:
 
 @dataclass(frozen=True)
 class FootParameters:
-    """Support polygon used to flag the centre of pressure (DESIGN.md §2)."""
+    """The real foot under the thesis's welded one: support for the centre-of-pressure check
+    (DESIGN.md §2, issue 7). GTC stays the world origin (x = 0); the toe lies ahead of it (x < 0).
+
+    Anthropometry for the thesis's subject (Table 1 gives only the 0.11 m GTC-ankle link): its
+    stature is about 1.72 m (ankle to head top 0.44 + 0.385 + 0.83 m, Table 1, plus an ankle
+    height of 0.039 H, Winter 2009 Table 4.1); Winter's foot length is 0.152 H = 0.262 m. The heel
+    lies 0.05 m behind the ankle (the calcaneus origin of the OpenSim gait2392 foot, Delp et al.
+    1990, 0.049 m for a 1.8 m subject), which puts GTC, 0.11 m ahead of the ankle, under the
+    metatarsal heads and the toe tip 0.10 m ahead of GTC.
+    """
 
     heel_behind_ankle: float = 0.05
-    """Distance of the heel behind the ankle joint along +x, m; the foot runs from GTC (x = 0) to
-    ankle x + this."""
+    """Distance of the heel behind the ankle joint along +x, m."""
+    length: float = 0.262
+    """Heel-to-toe length of the foot, m (0.152 × stature, Winter 2009 Table 4.1)."""
+    cop_margin: float = 0.01
+    """The centre of pressure must stay this far inside heel and toe while the foot is loaded, m."""
 
     def __post_init__(self) -> None:
         _non_negative("heel_behind_ankle", self.heel_behind_ankle, 0.5, "m")
+        _positive("length", self.length, 0.6, "m")
+        _non_negative("cop_margin", self.cop_margin, 0.1, "m")
+        if self.length <= self.heel_behind_ankle:
+            raise ParameterError(f"length must be > heel_behind_ankle ({self.heel_behind_ankle:g} m), "
+                                 f"got {self.length:g}")
+        if 2.0 * self.cop_margin >= self.length:
+            raise ParameterError(f"cop_margin must be < half of length ({self.length / 2:g} m), "
+                                 f"got {self.cop_margin:g}")
 
 
 ASSIST_KINDS = ("none", "spring", "profile", "seat_lift")

@@ -11,6 +11,7 @@ from scipy.integrate import trapezoid
 from scipy.optimize import minimize_scalar
 
 from .muscles.records import muscle_summary
+from .balance import centre_of_pressure as balance, foot_bounds
 from .params import JOINTS, SimulationConfig
 
 THESIS_TRACKING_DEG = {"ankle": 1.0, "knee": 3.0, "hip": 4.0}
@@ -176,21 +177,6 @@ def assist_summary(with_device: dict, without_device: dict, params) -> dict:
                     "parallel, so the net joint torque is subject + device (eq 29-31)"}
 
 
-def centre_of_pressure(an: Analysis, toe: float, heel: float) -> dict:
-    """Where the centre of pressure leaves the foot [toe, heel] (x, m) while it is loaded."""
-    loaded = an.out["loaded"]
-    return {
-        "foot_toe_x_m": toe, "foot_heel_x_m": heel,
-        "behind_heel_intervals": an.intervals(lambda o: o["loaded"] & (o["cop_x"] > heel)),
-        "ahead_of_toe_intervals": an.intervals(lambda o: o["loaded"] & (o["cop_x"] < toe)),
-        "unloaded_intervals": an.intervals(lambda o: ~o["loaded"]),
-        "max_cop_x_m": an.peak(lambda o: o["cop_x"])[0] if loaded.any() else None,
-        "min_cop_x_m": an.peak(lambda o: o["cop_x"], False)[0] if loaded.any() else None,
-        "note": "the thesis's foot is welded to the ground; a real foot would tip whenever the "
-                "centre of pressure leaves [toe, heel]",
-    }
-
-
 def outcome(summary: dict, an: Analysis, config: SimulationConfig, movement_end: float) -> dict:
     """Did the body stand up? With the reasons when not."""
     ev = summary["events"]
@@ -232,8 +218,8 @@ def build_summary(r, init, stats, config: SimulationConfig, observer, sol) -> di
     mass = config.body.subject_mass
     deg = np.degrees
     lo_v, hi_v = init.family
-    toe = 0.0
-    heel = float(system.model_a.body.ankle_position[0] + config.foot.heel_behind_ankle)
+    ankle_x = float(system.model_a.body.ankle_position[0])
+    toe, heel = foot_bounds(config.foot, ankle_x)
     track = {j: deg(an.peak(lambda o, i=i: np.abs(o["angles_v"][:, i] - o["angles_a"][:, i]))[0])
              for i, j in enumerate(JOINTS)}
     com_err, _ = an.peak(lambda o: np.hypot(*(o["com_a"] - o["comb"]).T))
@@ -256,7 +242,7 @@ def build_summary(r, init, stats, config: SimulationConfig, observer, sol) -> di
         "max_com_tracking_error_m": com_err,
         "max_cushion_fraction": cushion,
         "events": sit_to_stand_events(an, config.model_a.seat.enabled),
-        "centre_of_pressure": centre_of_pressure(an, toe, heel),
+        "centre_of_pressure": balance(an, config.foot, ankle_x),
         "initial": {
             "posture_deg": dict(zip(JOINTS, deg(init.q).tolist())),
             "ik_residual_m": init.ik_residual,
@@ -268,7 +254,7 @@ def build_summary(r, init, stats, config: SimulationConfig, observer, sol) -> di
                                    "highest_ankle": dict(zip(JOINTS, deg(hi_v).tolist()))}},
         "final_posture_deg": dict(zip(JOINTS, deg(r.angles_a[-1]).tolist())),
         "seat": {"enabled": config.model_a.seat.enabled, "height_m": init.seat_height,
-                 "x_m": init.hip_x},
+                 "x_m": init.hip_x, "seat_off_planned_s": init.seat_off_planned},
         "foot": {"toe_x_m": toe, "ankle_x_m": float(system.model_a.body.ankle_position[0]),
                  "heel_x_m": heel},
         "muscles": muscle_summary(r.muscles, r.time),

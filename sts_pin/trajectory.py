@@ -7,6 +7,8 @@ are all parameters (:class:`~sts_pin.params.TrajectoryParameters`). A user CSV o
 is interpolated by PCHIP instead (C¹, monotone between samples, so it never overshoots the data
 the way a C² spline does; its derivative gives the COMB velocity that eq 45 needs). The file must
 cover the whole run and be at rest at both ends (no velocity step in the PD).
+:class:`KnotTrajectory` (``shape="knots"``) is the few-knot monotone C² path that ``sts-pin tune``
+learns (issue 7).
 """
 from __future__ import annotations
 
@@ -15,7 +17,9 @@ import hashlib
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import PchipInterpolator
+from bisect import bisect_right
+
+from scipy.interpolate import BPoly, CubicSpline, PchipInterpolator, PPoly
 
 from .params import ParameterError, TrajectoryParameters
 
@@ -58,6 +62,87 @@ class QuinticTrajectory:
     def sample(self, t: np.ndarray) -> np.ndarray:
         """(x, y, ẋ, ẏ) at each time, N×4."""
         return np.array([self(float(ti)) for ti in np.atleast_1d(t)])
+
+
+class KnotTrajectory:
+    """COMB with a few knots per axis (issue 7): monotone, C², at rest at both ends.
+
+    Each axis runs from ``start`` to ``end`` inside its window; in between it passes the progress
+    values ``x_knots``/``y_knots`` (fractions of the way, non-decreasing) at equally spaced times.
+    Piecewise quintic Hermite: at each knot the slope is the clamped cubic spline's, limited to
+    the Fritsch-Carlson range (so the path neither overshoots nor turns back), and the
+    acceleration the central difference of those slopes; both are zero at the ends. The pieces join C², so COMB's acceleration (and the PD
+    force, eq 45) has no jumps at the knots. A piece whose quintic would turn back takes zero
+    acceleration at its ends instead. With no knots it is the minimum-jerk quintic.
+    """
+
+    def __init__(self, params: TrajectoryParameters):
+        p = params
+        self.params = p
+        self._axes = []
+        for axis, window, knots in ((0, p.x_window, p.x_knots), (1, p.y_window, p.y_knots)):
+            t0 = p.start_time + window[0] * p.duration
+            t1 = p.start_time + window[1] * p.duration
+            tau = np.linspace(0.0, 1.0, len(knots) + 2)
+            prog = np.concatenate([[0.0], np.asarray(knots, dtype=float), [1.0]])
+            poly = _monotone_quintic(tau, prog)
+            times = list(t0 + tau * (t1 - t0))
+            coeffs = [tuple(poly.c[:, i]) for i in range(poly.c.shape[1])]
+            self._axes.append((times, coeffs, t1 - t0, p.start[axis], p.end[axis] - p.start[axis]))
+        self.t_start = p.start_time
+        self.t_end = p.start_time + p.duration
+        self.movement_end = self.t_end
+
+    def __call__(self, t: float) -> tuple[float, float, float, float]:
+        """(x, y, ẋ, ẏ) at time t (s; m, m/s). Scalar fast path for the right-hand side."""
+        out = [0.0, 0.0, 0.0, 0.0]
+        for axis, (times, coeffs, span, a, delta) in enumerate(self._axes):
+            if t <= times[0]:
+                out[axis] = a
+            elif t >= times[-1]:
+                out[axis] = a + delta
+            else:
+                i = bisect_right(times, t) - 1
+                c5, c4, c3, c2, c1, c0 = coeffs[i]
+                u = (t - times[i]) / span  # in units of the window's τ
+                out[axis] = a + delta * (((((c5 * u + c4) * u + c3) * u + c2) * u + c1) * u + c0)
+                out[axis + 2] = delta * ((((5.0 * c5 * u + 4.0 * c4) * u + 3.0 * c3) * u
+                                          + 2.0 * c2) * u + c1) / span
+        return out[0], out[1], out[2], out[3]
+
+    def sample(self, t: np.ndarray) -> np.ndarray:
+        return np.array([self(float(ti)) for ti in np.atleast_1d(t)])
+
+
+def _monotone_quintic(tau: np.ndarray, prog: np.ndarray) -> PPoly:
+    """Piecewise quintic through (τ, progress), C², monotone, at rest at the ends.
+
+    Knot slopes: those of the clamped C² cubic spline, limited to the Fritsch-Carlson range
+    [0, 3 min(adjacent secants)] (0 where a secant is 0); accelerations: central differences of
+    the slopes. A piece whose derivative would turn negative gets zero end accelerations, then
+    smaller end slopes, until it does not.
+    """
+    secant = np.diff(prog) / np.diff(tau)
+    slope = CubicSpline(tau, prog, bc_type="clamped")(tau, 1) if tau.size > 2 else np.zeros(2)
+    slope[0] = slope[-1] = 0.0
+    slope[1:-1] = np.clip(slope[1:-1], 0.0, 3.0 * np.minimum(secant[:-1], secant[1:]))
+    acc = np.zeros_like(tau)
+    acc[1:-1] = (slope[2:] - slope[:-2]) / (tau[2:] - tau[:-2])
+    u = np.linspace(0.0, 1.0, 201)
+    for _ in range(60):
+        poly = PPoly.from_bernstein_basis(
+            BPoly.from_derivatives(tau, [[p, m, a] for p, m, a in zip(prog, slope, acc)]))
+        bad = [i for i in range(tau.size - 1)
+               if np.min(poly.derivative()(tau[i] + u * (tau[i + 1] - tau[i]))) < -1e-12]
+        if not bad:
+            break
+        for i in bad:
+            if acc[i] or acc[i + 1]:
+                acc[i] = acc[i + 1] = 0.0
+            else:
+                slope[i] *= 0.8
+                slope[i + 1] *= 0.8
+    return poly
 
 
 class CsvTrajectory:
@@ -137,4 +222,6 @@ class CsvTrajectory:
 
 def make_trajectory(params: TrajectoryParameters, csv_path: str | None = None,
                     t_end: float | None = None, sha256: str | None = None):
-    return CsvTrajectory(csv_path, t_end, sha256) if csv_path else QuinticTrajectory(params)
+    if csv_path:
+        return CsvTrajectory(csv_path, t_end, sha256)
+    return KnotTrajectory(params) if params.shape == "knots" else QuinticTrajectory(params)
