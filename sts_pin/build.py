@@ -8,6 +8,7 @@ import numpy as np
 from .body import Body
 from .control.pid import JointPID
 from .elements.assist import Assist, TorqueSum
+from .control.seat_landing import SeatLanding
 from .control.seat_plan import SeatPlan
 from .elements.seat import Seat
 from .models import ModelA, ModelV
@@ -111,7 +112,13 @@ def build(config: SimulationConfig, checks: bool = True) -> tuple[System, Initia
         assist = Assist(config.assist, body_a, float(hip[1]))
         device = assist.torque(0.0, q0)  # the device holds its share at t0, the seat and subject the rest
     hold = hold - device
-    if config.model_a.seat.enabled:
+    if config.model_a.seat.enabled and config.motion == "stand-to-sit":
+        seat_height, seat_x = _landing(config, model_v, model_a, trajectory, sag, lo_v, hi_v)
+        if hip[1] <= seat_height:
+            raise ParameterError(f"the standing start's hip ({hip[1]:.3f} m) is not above the seat "
+                                 f"({seat_height:.3f} m): trajectory.start must be standing")
+        model_a.seat = Seat(config.model_a.seat, seat_height)
+    elif config.model_a.seat.enabled:
         jy = J[1]
         seat_force = max(0.0, float(jy @ hold) / float(jy @ jy))
         seat_height = float(hip[1] + seat_force / config.model_a.seat.stiffness)
@@ -129,8 +136,35 @@ def build(config: SimulationConfig, checks: bool = True) -> tuple[System, Initia
     start_acc = float(np.abs(system.rhs(0.0, x0)).max())
     system.n_rhs = 0
     planned = model_v.seat_plan.seat_off_time if model_v.seat_plan is not None else None
+    seat_x = seat_x if config.motion == "stand-to-sit" and config.model_a.seat.enabled else float(hip[0])
     return system, InitialState(x0, q0, seated.residual, sag, seat_force, seat_height, planned,
-                                float(hip[0]), hold + device, family, start_acc)
+                                seat_x, hold + device, family, start_acc)
+
+
+def _landing(config: SimulationConfig, model_v, model_a, trajectory, sag, lo, hi):
+    """Stand-to-sit: the final seated posture (COM-V on the final COMB less the sag, by the
+    ``initial.ankle_deg`` rule), the seat under its hip with the least-squares share of the
+    weight, and model-V's landing plan. Returns (seat height, seat x) in m."""
+    body_v, body_a = model_v.body, model_a.body
+    end = np.array(trajectory(trajectory.movement_end)[:2]) - np.array([0.0, sag])
+    anywhere = closest_posture(body_v, end, lo, hi)
+    if anywhere.residual > 1e-6:
+        raise ParameterError(f"stand-to-sit: no seated posture within the model-V limits reaches the "
+                             f"final COMB (closest {anywhere.residual * 1e3:.1f} mm); check trajectory.end")
+    family = posture_family(body_v, end, lo, hi, anywhere)
+    ankle = float(np.clip(np.radians(config.initial.ankle_deg), family[0][0], family[1][0]))
+    q_end = com_ik_fixed_ankle(body_v, end, ankle, lo, hi, guess=anywhere.q[1:]).q
+    hip, J = body_a.hip_jacobian(q_end)
+    hold = body_a.gravity_torque(q_end) - model_a.cushion.torque(q_end, np.zeros(3))
+    jy = J[1]
+    share = max(0.0, float(jy @ hold) / float(jy @ jy))
+    p = config.model_v.seat_landing
+    t_contact = trajectory.t_start + p.contact_fraction * (trajectory.movement_end - trajectory.t_start)
+    if t_contact - p.engage_duration < 0.0:
+        raise ParameterError(f"model_v.seat_landing.engage_duration must be <= the planned contact "
+                             f"time {t_contact:.3f} s (the start is static), got {p.engage_duration:g}")
+    model_v.seat_plan = SeatLanding(p, t_contact, float(body_v.hip_jacobian(q_end)[0][1]))
+    return float(hip[1] + share / config.model_a.seat.stiffness), float(hip[0])
 
 
 def _seated_posture(body, target, lo, hi, config: SimulationConfig, comb0, sag):

@@ -115,6 +115,11 @@ def config_from_args(args) -> SimulationConfig:
     if args.trajectory:  # a CSV replaces the parametric COMB, whatever the config held
         config = config.replace(trajectory=SimulationConfig().trajectory,
                                 trajectory_csv=args.trajectory, trajectory_csv_sha256=None)
+    if args.motion == "stand-to-sit":
+        from .motion import stand_to_sit
+        config = stand_to_sit(config)
+    elif args.motion == "sit-to-stand" and config.motion != "sit-to-stand":
+        raise ParameterError("--motion sit-to-stand conflicts with the config's motion = stand-to-sit")
     if (args.height, args.mass, args.legs) != (None, None, None):
         from .subject import scale_subject
         config = scale_subject(config, args.height, args.mass, args.legs)
@@ -167,7 +172,11 @@ def _simulate(args) -> int:
         print(f"  {joint:5s} net torque {p['min_N_m']:8.1f} .. {p['max_N_m']:7.1f} N m, "
               f"max |theta_V - theta_A| {s['max_tracking_error_deg'][joint]:.3f} deg")
     ev = s["events"]
-    print(f"  seat-off {_fmt(ev['seat_off'], ' s')}, end of rise {_fmt(ev['end_of_rise'], ' s')}, "
+    if s.get("motion") == "stand-to-sit":
+        events = f"seat contact {_fmt(ev['seat_contact'], ' s')}, end of descent {_fmt(ev['end_of_descent'], ' s')}"
+    else:
+        events = f"seat-off {_fmt(ev['seat_off'], ' s')}, end of rise {_fmt(ev['end_of_rise'], ' s')}"
+    print(f"  {events}, "
           f"max |COM-A - COMB| {s['max_com_tracking_error_m'] * 1e3:.1f} mm")
     behind = s["centre_of_pressure"]["behind_heel_intervals"]
     if behind:
@@ -175,8 +184,9 @@ def _simulate(args) -> int:
         print(f"  WARNING: centre of pressure behind the heel during {spans} "
               f"(max x = {s['centre_of_pressure']['max_cop_x_m']:.3f} m); a real foot would tip")
     outcome = s["outcome"]
-    if not outcome["stood_up"]:
-        print("sts-pin: warning: the body did not stand up: " + "; ".join(outcome["reasons"]),
+    if not outcome["completed"]:
+        what = "sit down" if s.get("motion") == "stand-to-sit" else "stand up"
+        print(f"sts-pin: warning: the body did not {what}: " + "; ".join(outcome["reasons"]),
               file=sys.stderr)
     return 0
 
@@ -257,6 +267,8 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--ankle-deg", type=float, default=None,
                      help="seated ankle angle that picks the initial posture (default 90; with the "
                           "thesis's body and COMB the seated postures run from 84.07 to 90)")
+    sim.add_argument("--motion", choices=("sit-to-stand", "stand-to-sit"), default=None,
+                     help="stand-to-sit starts upright and runs the COMB path backwards onto the seat")
     sim.add_argument("--height", type=float, default=None,
                      help="scale the body to a subject this tall, m (1.0-2.3; the thesis's: 1.72)")
     sim.add_argument("--mass", type=float, default=None,

@@ -236,6 +236,29 @@ class SeatPlanParameters:
 
 
 @dataclass(frozen=True)
+class SeatLandingParameters:
+    """The CNS's planned sitting down (stand-to-sit; not in the thesis): model-V draws its hip to
+    its height in the final seated posture with a second PD (:mod:`sts_pin.control.seat_landing`)."""
+
+    contact_fraction: float = 0.85
+    """Planned seat contact, as a fraction of ``trajectory.duration`` after its start, dimensionless."""
+    engage_duration: float = 0.6
+    """Time before the planned contact over which the hip PD's gain rises from 0 to 1, s."""
+    stiffness: float = 1e4
+    """Hip PD stiffness, N/m: soft (a natural frequency of about 13 rad/s on the body's 60 kg), so
+    that engaging it while model-V's hip is still some cm above its seated height gives no
+    torque spikes; the final seated posture is an equilibrium with zero hip force anyway."""
+    damping: float = 1.5e3
+    """Hip PD damping, N s/m (about 0.7 of critical with ``stiffness`` on 60 kg)."""
+
+    def __post_init__(self) -> None:
+        _in_range("contact_fraction", self.contact_fraction, 0.0, 1.0, lo_open=True)
+        _positive("engage_duration", self.engage_duration, 5.0, "s")
+        _positive("stiffness", self.stiffness, 1e9, "N/m")
+        _non_negative("damping", self.damping, 1e8, "N s/m")
+
+
+@dataclass(frozen=True)
 class ModelVParameters:
     """The virtual body (CNS) of thesis §4.6, §5.2: COM PD, learned damping, model-V limits."""
 
@@ -248,6 +271,8 @@ class ModelVParameters:
     limits: JointLimits = TABLE5_MODEL_V
     cushion: CushionParameters = CushionParameters()
     seat_plan: SeatPlanParameters = SeatPlanParameters()
+    seat_landing: SeatLandingParameters = SeatLandingParameters()
+    """Used by stand-to-sit only (``motion``)."""
 
     def __post_init__(self) -> None:
         _positive("com_stiffness", self.com_stiffness, 1e8, "N/m")
@@ -567,6 +592,7 @@ class FootParameters:
                                  f"got {self.cop_margin:g}")
 
 
+MOTIONS = ("sit-to-stand", "stand-to-sit")
 ASSIST_KINDS = ("none", "spring", "profile", "seat_lift")
 
 
@@ -677,6 +703,9 @@ class SimulationConfig:
     """Optional path of a user ``time,x,y`` COMB file (s, m); replaces ``trajectory`` when set."""
     trajectory_csv_sha256: str | None = None
     """SHA-256 of that file; when set, a file whose content differs is refused (replays)."""
+    motion: str = "sit-to-stand"
+    """``sit-to-stand``, or ``stand-to-sit``: the run starts standing, COMB descends to the seat
+    and the seat catches the body (:func:`sts_pin.motion.stand_to_sit` reverses a path)."""
     assist: AssistParameters = AssistParameters()
     """An assistive device in parallel with the subject's torque (none by default)."""
     muscles: str = "none"
@@ -685,6 +714,8 @@ class SimulationConfig:
     De Groote 2016 musculotendons, ``model_a.muscles``)."""
 
     def __post_init__(self) -> None:
+        if self.motion not in MOTIONS:
+            raise ParameterError(f"motion must be one of {', '.join(MOTIONS)}, got {self.motion!r}")
         if self.muscles not in MUSCLE_MODELS:
             raise ParameterError(f"muscles must be one of {', '.join(MUSCLE_MODELS)}, got {self.muscles!r}")
         if self.trajectory_csv is None:

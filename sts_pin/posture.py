@@ -108,11 +108,9 @@ def check_reachable(body: Body, times: np.ndarray, targets: np.ndarray, lower: n
     for t, target in zip(times, targets):
         q = _projected_gauss_newton(body, target, q, lower, upper)
         err = float(np.linalg.norm(target - body.com(q)))
-        if err > tol:
-            sol = least_squares(lambda qq: body.com(qq) - target, np.clip(q, lower + 1e-9, upper - 1e-9),
-                                jac=lambda qq: body.com_jacobian(qq)[1], bounds=(lower, upper))
-            q = sol.x
-            err = float(np.linalg.norm(body.com(q) - target))
+        if err > tol:  # the warm start may sit on a branch that stalls: search from other seeds too
+            best = closest_posture(body, target, lower, upper, guesses=(q,))
+            q, err = best.q, best.residual
         if err > tol:
             raise UnreachableError(
                 f"trajectory: COMB ({target[0]:.4f}, {target[1]:.4f}) m at t = {t:.3f} s is unreachable "

@@ -115,17 +115,23 @@ def peak_torques(an: Analysis, key: str, subject_mass: float) -> dict:
     return out
 
 
-def sit_to_stand_events(an: Analysis, seat_enabled: bool) -> dict:
-    """Movement onset, seat-off, end of rise, peak COM velocities and peak trunk flexion.
+def sit_to_stand_events(an: Analysis, seat_enabled: bool, motion: str = "sit-to-stand") -> dict:
+    """Movement onset, seat-off and end of rise (stand-to-sit: seat contact and end of descent),
+    peak COM velocities and peak trunk flexion.
 
     - onset: first time the COM-A speed exceeds 5 % of its peak (None if it never moves,
       peak speed under 0.02 m/s);
     - seat-off: first time after onset with no seat force (None without a seat or contact);
     - end of rise: first time after the peak vertical COM-A velocity that it falls below 5 % of
       that peak (None without a rise);
+    - stand-to-sit: seat contact, the first time after onset with a seat force; end of descent,
+      the first time after the peak downward COM-A velocity that it falls below 5 % of that peak;
     - trunk flexion: HAT inclination from vertical, θ_ankle + θ_knee + θ_hip − 90°, positive
       forward (the person faces −x).
     """
+    if motion == "stand-to-sit":
+        return _stand_to_sit_events(an, seat_enabled)
+
     def speed(o):
         return np.hypot(o["com_a_vel"][:, 0], o["com_a_vel"][:, 1])
 
@@ -150,6 +156,26 @@ def sit_to_stand_events(an: Analysis, seat_enabled: bool) -> dict:
         "peak_vertical_com_velocity": {"value_m_s": vy, "time": t_vy},
         "peak_trunk_flexion": {"value_deg": trunk, "time": t_trunk},
     }
+
+
+def _stand_to_sit_events(an: Analysis, seat_enabled: bool) -> dict:
+    def speed(o):
+        return np.hypot(o["com_a_vel"][:, 0], o["com_a_vel"][:, 1])
+
+    peak_speed, _ = an.peak(speed)
+    onset = an.first(lambda o: speed(o) > 0.05 * peak_speed) if peak_speed >= MOVING_SPEED else None
+    contact = None
+    if seat_enabled and onset is not None:
+        contact = an.first(lambda o: o["seat_force"] > 0.0, after=onset)
+    down, t_down = an.peak(lambda o: -o["com_a_vel"][:, 1])
+    end = an.first(lambda o: -o["com_a_vel"][:, 1] < 0.05 * down, after=t_down) if down >= MOVING_SPEED else None
+    back, t_back = an.peak(lambda o: o["com_a_vel"][:, 0])
+    trunk, t_trunk = an.peak(_trunk)
+    return {"onset": onset, "seat_contact": contact, "end_of_descent": end,
+            "peak_com_speed_m_s": peak_speed,
+            "peak_backward_com_velocity": {"value_m_s": back, "time": t_back},
+            "peak_downward_com_velocity": {"value_m_s": down, "time": t_down},
+            "peak_trunk_flexion": {"value_deg": trunk, "time": t_trunk}}
 
 
 def subject_torque(an: Analysis) -> dict:
@@ -178,24 +204,34 @@ def assist_summary(with_device: dict, without_device: dict, params) -> dict:
 
 
 def outcome(summary: dict, an: Analysis, config: SimulationConfig, movement_end: float) -> dict:
-    """Did the body stand up? With the reasons when not."""
+    """Did the body stand up (stand-to-sit: sit down)? With the reasons when not."""
     ev = summary["events"]
+    sitting_down = config.motion == "stand-to-sit"
     reasons = []
     if ev["onset"] is None:
         reasons.append(f"the body never moved (peak COM speed {ev['peak_com_speed_m_s']:.3g} m/s)")
-    if config.model_a.seat.enabled and ev["seat_off"] is None:
-        reasons.append("the body never left the seat")
-    if ev["end_of_rise"] is None:
-        reasons.append("no rise of the centre of mass was completed")
     if movement_end > config.solver.t_end:
         reasons.append(f"the run ends at solver.t_end = {config.solver.t_end:g} s, before COMB "
                        f"reaches its end at {movement_end:.3g} s")
     final = np.degrees(an.out["angles_a"][-1])
     trunk = float(_trunk({"angles_a": an.out["angles_a"][-1:]})[0])
-    upright = abs(final[0] - 90.0) <= 15.0 and final[1] >= -15.0 and abs(trunk) <= 20.0
-    if not upright:
-        reasons.append("the final posture is not upright (ankle %.1f, knee %.1f, hip %.1f deg; "
-                       "trunk %.1f deg from vertical)" % (*final, trunk))
+    if sitting_down:
+        if config.model_a.seat.enabled and ev["seat_contact"] is None:
+            reasons.append("the body never reached the seat")
+        if config.model_a.seat.enabled and an.out["seat_force"][-1] <= 0.0:
+            reasons.append("the body does not rest on the seat at the end")
+        if ev["end_of_descent"] is None:
+            reasons.append("no descent of the centre of mass was completed")
+        upright = False
+    else:
+        if config.model_a.seat.enabled and ev["seat_off"] is None:
+            reasons.append("the body never left the seat")
+        if ev["end_of_rise"] is None:
+            reasons.append("no rise of the centre of mass was completed")
+        upright = abs(final[0] - 90.0) <= 15.0 and final[1] >= -15.0 and abs(trunk) <= 20.0
+        if not upright:
+            reasons.append("the final posture is not upright (ankle %.1f, knee %.1f, hip %.1f deg; "
+                           "trunk %.1f deg from vertical)" % (*final, trunk))
     end_speed = float(np.hypot(*an.out["com_a_vel"][-1]))
     if end_speed > 0.05:
         reasons.append(f"the body is still moving at the end (COM speed {end_speed:.2f} m/s)")
@@ -206,10 +242,15 @@ def outcome(summary: dict, an: Analysis, config: SimulationConfig, movement_end:
     com_err = summary["max_com_tracking_error_m"]
     if com_err > 0.02:
         reasons.append(f"COM-A strays {com_err * 1e3:.0f} mm from COMB (more than 20 mm)")
+    common = {"completed": not reasons, "static_end": end_speed <= 0.05,
+              "tracking_within_thesis": not over, "com_tracking_within_20_mm": com_err <= 0.02,
+              "reasons": reasons}
+    if sitting_down:
+        return {"sat_down": not reasons, "seat_contact": ev["seat_contact"],
+                "end_of_descent": ev["end_of_descent"],
+                "final_seat_force_N": float(an.out["seat_force"][-1]), **common}
     return {"stood_up": not reasons, "seat_off": ev["seat_off"], "end_of_rise": ev["end_of_rise"],
-            "upright_end": bool(upright), "static_end": end_speed <= 0.05,
-            "tracking_within_thesis": not over, "com_tracking_within_20_mm": com_err <= 0.02,
-            "reasons": reasons}
+            "upright_end": bool(upright), **common}
 
 
 def build_summary(r, init, stats, config: SimulationConfig, observer, sol) -> dict:
@@ -241,7 +282,8 @@ def build_summary(r, init, stats, config: SimulationConfig, observer, sol) -> di
         "max_tracking_error_deg": track,
         "max_com_tracking_error_m": com_err,
         "max_cushion_fraction": cushion,
-        "events": sit_to_stand_events(an, config.model_a.seat.enabled),
+        "motion": config.motion,
+        "events": sit_to_stand_events(an, config.model_a.seat.enabled, config.motion),
         "centre_of_pressure": balance(an, config.foot, ankle_x),
         "initial": {
             "posture_deg": dict(zip(JOINTS, deg(init.q).tolist())),

@@ -59,7 +59,7 @@ def metric_row(summary: dict) -> dict[str, Any]:
         row[f"{joint}_tracking_error_deg"] = summary["max_tracking_error_deg"][joint]
     row["com_tracking_error_m"] = summary["max_com_tracking_error_m"]
     ev = summary["events"]
-    row["onset_s"], row["seat_off_s"], row["end_of_rise_s"] = ev["onset"], ev["seat_off"], ev["end_of_rise"]
+    row["onset_s"], row["seat_off_s"], row["end_of_rise_s"] = ev["onset"], ev.get("seat_off"), ev.get("end_of_rise")
     row["peak_trunk_flexion_deg"] = ev["peak_trunk_flexion"]["value_deg"]
     cop = summary["centre_of_pressure"]
     outside = cop["behind_heel_intervals"] + cop["ahead_of_toe_intervals"]
@@ -67,7 +67,7 @@ def metric_row(summary: dict) -> dict[str, Any]:
     row["cop_max_x_m"], row["cop_min_x_m"] = cop["max_cop_x_m"], cop["min_cop_x_m"]
     row["cop_behind_heel_m"] = (max(0.0, cop["max_cop_x_m"] - cop["foot_heel_x_m"])
                                 if cop["max_cop_x_m"] is not None else None)
-    row["stood_up"] = summary["outcome"]["stood_up"]
+    row["completed"] = summary["outcome"]["completed"]
     for key in ("nfev", "njev", "steps"):
         row[f"solver_{key}"] = summary["solver"].get(key)
     return row
@@ -375,7 +375,7 @@ def _metric_columns() -> list[str]:
                            "peak_trunk_flexion": {"value_deg": 0}},
                 "centre_of_pressure": {"behind_heel_intervals": [], "ahead_of_toe_intervals": [],
                                        "max_cop_x_m": 0, "min_cop_x_m": 0, "foot_heel_x_m": 0},
-                "outcome": {"stood_up": True}, "solver": {}}
+                "outcome": {"completed": True}, "solver": {}}
         _METRIC_COLUMNS = list(metric_row(fake))
     return _METRIC_COLUMNS
 
