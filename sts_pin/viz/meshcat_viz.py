@@ -412,9 +412,9 @@ def animate(source: Any, html: str | PathLike | None = None, *, open_browser: bo
             webbrowser.open(viewer.url, new=2)
         if not wait:
             return viewer
-        print(f"meshcat: {viewer.url}  (Ctrl-C to stop)", flush=True)
         proc = getattr(viewer.vis.window, "server_proc", None)
-        with _terminate_raises_keyboard_interrupt():
+        with _terminate_raises_keyboard_interrupt():  # before the URL is out: no race with SIGTERM
+            print(f"meshcat: {viewer.url}  (Ctrl-C to stop)", flush=True)
             while proc is None or proc.poll() is None:
                 time.sleep(0.5)
         print("meshcat server exited", file=sys.stderr)
