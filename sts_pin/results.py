@@ -3,15 +3,13 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import shutil
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from .params import JOINTS, ParameterError
+from .outputs import OutputError, check_parent, replaced_dir
+from .params import JOINTS
 from .tables import FILES, Tables, write_csv
 
 
@@ -118,37 +116,29 @@ class Result:
         from . import opensim
 
         directory = check_output_dir(directory, force)
-        directory.parent.mkdir(parents=True, exist_ok=True)
         tables = self.tables()
-        tmp = Path(tempfile.mkdtemp(prefix=f".{directory.name}.", dir=directory.parent))
         try:
-            for key, (name, columns) in FILES.items():
-                write_csv(tmp / name, columns, getattr(tables, key))
-            if self.muscles is not None:
-                from .muscles.records import muscle_table
-                write_csv(tmp / "muscles.csv", *muscle_table(self.muscles, self.time))
-            opensim.write_mot(tmp / "motion.mot", tables)
-            opensim.write_sto(tmp / "moments.sto", tables)
-            if self.baseline_subject is not None:
-                write_csv(tmp / "assist.csv", *self.assist_table())
-            (tmp / "summary.json").write_text(json.dumps(summary_json(self.summary), indent=2) + "\n")
-            if "parameters" in self.summary:
-                (tmp / "scenario.toml").write_text(scenario_toml(self.summary))
-            replace_dir(tmp, directory)
+            with replaced_dir(directory) as tmp:
+                for key, (name, columns) in FILES.items():
+                    write_csv(tmp / name, columns, getattr(tables, key))
+                opensim.write_mot(tmp / "motion.mot", tables)
+                opensim.write_sto(tmp / "moments.sto", tables)
+                if self.baseline_subject is not None:
+                    write_csv(tmp / "assist.csv", *self.assist_table())
+                if self.muscles is not None:
+                    from .muscles.records import muscle_table
+                    write_csv(tmp / "muscles.csv", *muscle_table(self.muscles, self.time))
+                (tmp / "summary.json").write_text(json.dumps(summary_json(self.summary), indent=2) + "\n")
+                if "parameters" in self.summary:
+                    (tmp / "scenario.toml").write_text(scenario_toml(self.summary))
         except OSError as exc:
             raise OutputError(f"--out {directory}: writing failed ({exc.strerror or exc})") from None
-        finally:
-            if tmp.exists():
-                shutil.rmtree(tmp, ignore_errors=True)
         return directory
 
 
-class OutputError(ParameterError):
-    """An output path that cannot be written; the message names the option and the path."""
-
-
 def check_output_dir(directory: str | Path, force: bool = False, option: str = "--out") -> Path:
-    """``directory`` as a Path if a run may write there (checked before the run)."""
+    """``directory`` as a Path if a run may write there (checked before the run): it must not
+    exist or be empty, or, with ``force``, be an earlier sts-pin output folder."""
     d = Path(directory).expanduser().absolute()
     if d.exists() or d.is_symlink():
         if not d.is_dir():
@@ -160,35 +150,11 @@ def check_output_dir(directory: str | Path, force: bool = False, option: str = "
             if not (d / "summary.json").is_file():
                 raise OutputError(f"{option} {directory}: not an sts-pin output folder (no "
                                   f"summary.json); refusing to replace it, even with --force")
-    parent = d.parent
-    while not parent.exists():
-        parent = parent.parent
-    if not parent.is_dir():
-        raise OutputError(f"{option} {directory}: {parent} is a file, not a folder")
     try:
-        probe = tempfile.mkdtemp(prefix=".sts-pin-probe.", dir=parent)
-        os.rmdir(probe)
-    except OSError as exc:
-        raise OutputError(f"{option} {directory}: cannot write in {parent} ({exc.strerror})") from None
+        check_parent(d)
+    except OutputError as exc:
+        raise OutputError(f"{option} {exc}") from None
     return d
-
-
-def replace_dir(tmp: Path, directory: Path) -> None:
-    """Move the finished folder ``tmp`` to ``directory``, replacing what is there as a whole.
-
-    ``tempfile.mkdtemp`` makes 0700 folders; the result gets the mode the umask gives.
-    """
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp, 0o777 & ~umask)
-    old = None
-    if directory.exists():
-        old = Path(tempfile.mkdtemp(prefix=f".{directory.name}.old.", dir=directory.parent))
-        os.rmdir(old)
-        os.replace(directory, old)
-    os.replace(tmp, directory)
-    if old is not None:
-        shutil.rmtree(old, ignore_errors=True)
 
 
 def scenario_toml(summary: dict) -> str:

@@ -32,7 +32,6 @@ the reachability check and posture-family report (:func:`sts_pin.build.build` ``
 """
 from __future__ import annotations
 
-import argparse
 import csv
 import dataclasses
 import json

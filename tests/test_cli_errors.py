@@ -96,7 +96,7 @@ def test_out_paths(tmp_path, capsys, existing):
     a_file = tmp_path / "a_file"
     a_file.write_text("x")
     for out, words in ((a_file, ["exists and is not a folder"]),
-                       (a_file / "under", ["is a file, not a folder"]),
+                       (a_file / "under", ["which is a file"]),
                        (Path("/proc/sts_pin_unwritable/out"), ["cannot write in /proc"]),
                        (existing, ["not empty", "--force"])):
         start = time.perf_counter()

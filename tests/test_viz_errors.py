@@ -244,7 +244,7 @@ def test_a_registered_figure_is_written_and_none_skips(run_dir, tmp_path, monkey
 def test_plot_all_refuses_bad_arguments_before_writing(run_dir, tmp_path):
     from sts_pin.params import ParameterError
     from sts_pin.viz import plot_all
-    from sts_pin.viz.outputs import OutputError
+    from sts_pin.outputs import OutputError
 
     for kwargs, key in (({"dpi": 10}, "dpi"), ({"dpi": 120.5}, "dpi"), ({"dpi": True}, "dpi"),
                         ({"n_postures": 0}, "n_postures"), ({"n_postures": 21}, "n_postures")):
@@ -329,7 +329,7 @@ def test_html_is_replaced_atomically_with_the_umask_mode(run_dir, tmp_path, caps
 
 
 def test_write_text_atomic_keeps_the_old_file_on_failure(tmp_path, monkeypatch):
-    from sts_pin.viz import outputs
+    from sts_pin import outputs
 
     path = tmp_path / "f.txt"
     path.write_text("old")

@@ -8,7 +8,7 @@ function that needs them is called.
   (``sts-pin animate DIR [--html FILE]``).
 - :func:`load_run` reads an output folder, refusing truncated or corrupt files in one line
   (:class:`RunFolderError`); output paths are checked and written atomically by
-  :mod:`sts_pin.viz.outputs`.
+  :mod:`sts_pin.outputs`.
 
 Both take a :class:`~sts_pin.tables.Tables`, an object with a ``.tables()`` method (a
 :class:`~sts_pin.results.Result`), or the path of an output folder of ``sts-pin simulate``.

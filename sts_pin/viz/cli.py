@@ -59,7 +59,7 @@ def _load(directory: str):
 def _run(prog: str, body, interrupted: str = "interrupted (Ctrl-C); nothing written") -> int:
     """Run ``body()``, turning refusals, bad output paths and Ctrl-C into one line."""
     from ..params import ParameterError
-    from .outputs import OutputError
+    from ..outputs import OutputError
     try:
         return body()
     except (_Refused, ParameterError, OutputError) as exc:
@@ -83,7 +83,7 @@ def _plot(args: argparse.Namespace) -> int:
     def body() -> int:
         dpi = _int_option("--dpi", args.dpi, _DPI_RANGE)
         postures = _int_option("--postures", args.postures, _POSTURES_RANGE)
-        from .outputs import OutputError, check_output_dir
+        from ..outputs import OutputError, check_output_dir
         out = Path(args.out) if args.out else Path(args.dir) / "figures"
         try:
             check_output_dir(out, (".png", ".svg"), (Path(args.dir),))
@@ -106,7 +106,7 @@ def _animate(args: argparse.Namespace) -> int:
     def body() -> int:
         speed = _float_option("--speed", args.speed, _SPEED_RANGE)
         repetitions = _int_option("--repetitions", args.repetitions, _REPETITIONS_RANGE)
-        from .outputs import OutputError, check_output_file
+        from ..outputs import OutputError, check_output_file
         if args.html:
             try:
                 check_output_file(args.html)

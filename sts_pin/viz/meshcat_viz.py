@@ -50,7 +50,7 @@ import numpy as np
 from . import REPETITIONS_RANGE, SPEED_RANGE, _as_tables, _summary_get, body_parameters
 from ..params import ParameterError
 from ..tables import JOINTS, Tables
-from .outputs import check_output_file, write_text_atomic
+from ..outputs import check_output_file, write_text_atomic
 
 ROOT = "sts"
 #: Scene paths (below ``/meshcat``) of every animated or static element.
@@ -395,7 +395,7 @@ def animate(source: Any, html: str | PathLike | None = None, *, open_browser: bo
     SIGHUP (then close it and re-raise the KeyboardInterrupt, :class:`Terminated` for a signal).
     ``speed`` and ``repetitions`` outside :data:`SPEED_RANGE`, :data:`REPETITIONS_RANGE` raise
     :class:`~sts_pin.params.ParameterError`; an ``html`` path that cannot be written raises
-    :class:`~sts_pin.viz.outputs.OutputError`, both before anything is recorded.
+    :class:`~sts_pin.outputs.OutputError`, both before anything is recorded.
     """
     _check_speed(speed)
     _check_repetitions(repetitions)

@@ -39,7 +39,7 @@ from matplotlib.patches import Circle, Polygon, Rectangle
 
 from . import (DPI_RANGE, POSTURES_RANGE, _as_tables, _summary_get, body_parameters,
                joint_positions, model_v_limits)
-from .outputs import check_output_dir, replaced_dir
+from ..outputs import check_output_dir, replaced_dir
 from ..params import ParameterError
 from ..tables import JOINTS, Tables
 
@@ -483,7 +483,7 @@ def plot_all(source: Any, out_dir: str | PathLike | None = None, *, dpi: int = 1
     drawn into a temporary folder beside ``out_dir`` that replaces it, as a whole, only when
     all were written (:func:`check_output_dir` says what is refused). Raises
     :class:`~sts_pin.params.ParameterError` for a bad ``dpi`` or ``n_postures`` and
-    :class:`~sts_pin.viz.outputs.OutputError` for an output folder that cannot be written.
+    :class:`~sts_pin.outputs.OutputError` for an output folder that cannot be written.
     """
     opts = PlotOptions(dpi=dpi, n_postures=n_postures, body=body)
     protect: tuple[Path, ...] = ()

@@ -1,5 +1,5 @@
-"""Output paths of ``sts-pin plot`` and ``sts-pin animate --html``: checked before any work,
-written beside the target and moved into place only when complete.
+"""Output paths of ``sts-pin simulate``, ``plot`` and ``animate --html``: checked before any
+work, written beside the target and moved into place only when complete.
 
 - :func:`check_output_dir` / :func:`check_output_file` refuse, in one line naming the path, a
   target that is the wrong kind of thing, lies under a file, or cannot be written;
@@ -20,8 +20,11 @@ from collections.abc import Iterator
 from pathlib import Path
 
 
-class OutputError(ValueError):
-    """An output path that cannot be written (one line, naming the path)."""
+from .params import ParameterError
+
+
+class OutputError(ParameterError):
+    """An output path that cannot be written (one line, naming the path; CLI exit status 2)."""
 
 
 def _existing_ancestor(path: Path) -> Path:
@@ -31,7 +34,7 @@ def _existing_ancestor(path: Path) -> Path:
     return p
 
 
-def _check_parent(path: Path) -> None:
+def check_parent(path: Path) -> None:
     """``path``'s parent exists as a writable folder, or can be made in one."""
     anc = _existing_ancestor(path.parent)
     if not anc.is_dir():
@@ -52,7 +55,7 @@ def check_output_dir(out: str | os.PathLike, suffixes: tuple[str, ...] = (),
     out = Path(out)
     if out.exists() and not out.is_dir():
         raise OutputError(f"{out} is an existing file, not a folder")
-    _check_parent(out)
+    check_parent(out)
     resolved = out.resolve()
     for p in protect:
         p = Path(p).resolve()
@@ -71,7 +74,7 @@ def check_output_file(path: str | os.PathLike) -> None:
     path = Path(path)
     if path.is_dir():
         raise OutputError(f"{path} is a folder, not a file")
-    _check_parent(path)
+    check_parent(path)
 
 
 def _umask() -> int:
