@@ -24,7 +24,7 @@ class Observer:
         t = np.atleast_1d(np.asarray(t, dtype=float))
         parts = system.unpack(X)
         qv, vv, qa, va, z = (parts[k].T for k in ("q_v", "v_v", "q_a", "v_a", "integral"))
-        mv, ma, pid = system.model_v, system.model_a, system.pid
+        mv, ma = system.model_v, system.model_a
         n = t.size
         tau_pid, tau_net, tau_subject, tau_assist = (np.zeros((n, 3)) for _ in range(4))
         subject, device = system.subject_torque_signal, system.has("assist")
