@@ -13,6 +13,7 @@ import warnings
 from importlib import metadata
 
 from .params import METHODS, MUSCLE_MODELS, ParameterError, SimulationConfig
+from .files import read_text
 from .paramtree import from_toml, set_path
 
 #: Options that are shorthands for a parameter path (conflicting with ``--set`` of that path).
@@ -31,24 +32,10 @@ def apply_override(config: SimulationConfig, assignment: str) -> SimulationConfi
     return set_path(config, path.strip(), text.strip())
 
 
-def _read_text(path: str, option: str) -> str:
-    try:
-        raw = open(path, "rb").read()
-    except OSError as exc:
-        raise ParameterError(f"{option} {path}: cannot be read ({exc.strerror})") from None
-    try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError:
-        raise ParameterError(f"{option} {path}: not a text file") from None
-    if "\0" in text:
-        raise ParameterError(f"{option} {path}: not a text file")
-    return text
-
-
 def load_config(path: str) -> SimulationConfig:
     """A config from a TOML scenario (``.toml``, e.g. a run's ``scenario.toml``), a JSON file of
     parameters, or a run's ``summary.json``."""
-    text = _read_text(path, "--config")
+    text = read_text(path, f"--config {path}")[0]
     if path.lower().endswith(".toml"):
         try:
             return from_toml(text, f"--config {path}")

@@ -302,14 +302,9 @@ def to_toml(config: SimulationConfig, header: str = "") -> str:
 
 def from_toml(text: str, where: str = "scenario") -> SimulationConfig:
     """A config from TOML scenario text; errors name the key (``model_a.seat.stiffness``)."""
-    try:
-        import tomllib
-    except ModuleNotFoundError:  # Python 3.10
-        import tomli as tomllib
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ParameterError(f"{where}: not valid TOML ({exc})") from None
+    from .files import parse_toml
+
+    data = parse_toml(text, where)
     subject = data.pop("subject", None)
     config = from_dict(SimulationConfig, data)
     if subject is not None:  # [subject]: scale the reference subject the other keys describe

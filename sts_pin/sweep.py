@@ -122,19 +122,9 @@ class Sweep:
     @classmethod
     def from_toml(cls, path: str | Path) -> "Sweep":
         path = Path(path)
-        try:
-            text = path.read_text()
-        except (OSError, UnicodeDecodeError) as exc:
-            raise ParameterError(f"--config {path}: cannot be read as a text file "
-                                 f"({getattr(exc, 'strerror', None) or exc})") from None
-        try:
-            import tomllib
-        except ModuleNotFoundError:  # Python 3.10
-            import tomli as tomllib
-        try:
-            data = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as exc:
-            raise ParameterError(f"--config {path}: not valid TOML ({exc})") from None
+        from .files import parse_toml, read_text
+
+        data = parse_toml(read_text(path, f"--config {path}")[0], f"--config {path}")
         try:
             return cls.from_dict(data, path.parent)
         except ParameterError as exc:

@@ -13,7 +13,6 @@ learns (issue 7).
 from __future__ import annotations
 
 import csv
-import hashlib
 from pathlib import Path
 
 import numpy as np
@@ -21,6 +20,7 @@ from bisect import bisect_right
 
 from scipy.interpolate import BPoly, CubicSpline, PchipInterpolator, PPoly
 
+from .files import read_text
 from .params import ParameterError, TrajectoryParameters
 
 
@@ -159,19 +159,12 @@ class CsvTrajectory:
         self.path = str(Path(path).resolve())
         where = f"trajectory CSV {path}"
         try:
-            raw = Path(path).read_bytes()
-        except OSError as exc:
-            raise TrajectoryError(f"{where}: cannot be read ({exc.strerror})") from None
-        self.sha256 = hashlib.sha256(raw).hexdigest()
+            text, self.sha256 = read_text(path, where)
+        except ParameterError as exc:
+            raise TrajectoryError(str(exc).replace("not a text file", "not a text CSV file")) from None
         if sha256 is not None and sha256 != self.sha256:
             raise TrajectoryError(f"{where}: the file changed since the run was recorded "
                                   f"(SHA-256 {self.sha256[:12]}… instead of {sha256[:12]}…)")
-        try:
-            text = raw.decode("utf-8-sig")
-        except UnicodeDecodeError:
-            raise TrajectoryError(f"{where}: not a text CSV file") from None
-        if "\0" in text:
-            raise TrajectoryError(f"{where}: not a text CSV file")
         rows = [r for r in csv.reader(text.splitlines()) if r and not r[0].lstrip().startswith("#")]
         if rows and [c.strip().lower() for c in rows[0]] == ["time", "x", "y"]:
             rows = rows[1:]

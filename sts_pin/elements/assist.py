@@ -17,29 +17,19 @@ their sum (:class:`TorqueSum`).
 from __future__ import annotations
 
 import csv
-import hashlib
-from pathlib import Path
-
 import numpy as np
 
 from ..components import Partials
+from ..files import read_text
 from ..params import JOINTS, AssistParameters, ParameterError
 
 
 def read_profile(path: str, sha256: str | None = None) -> tuple[np.ndarray, np.ndarray, str]:
     """(time, torques N × 3, SHA-256) of a ``time,ankle,knee,hip`` CSV (s, N m)."""
     where = f"assist.profile_csv {path}"
-    try:
-        raw = Path(path).read_bytes()
-    except OSError as exc:
-        raise ParameterError(f"{where}: cannot be read ({exc.strerror})") from None
-    digest = hashlib.sha256(raw).hexdigest()
+    text, digest = read_text(path, where)
     if sha256 is not None and digest != sha256:
         raise ParameterError(f"{where}: the file changed since the run was recorded")
-    try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError:
-        raise ParameterError(f"{where}: not a text CSV file") from None
     rows = [r for r in csv.reader(text.splitlines()) if r and not r[0].lstrip().startswith("#")]
     if rows and [c.strip().lower() for c in rows[0]] == ["time", *JOINTS]:
         rows = rows[1:]

@@ -1,0 +1,35 @@
+"""Reading the user's text files (configs, scenarios, COMB and torque CSVs): one line per failure."""
+from __future__ import annotations
+
+import hashlib
+from pathlib import Path
+
+from .params import ParameterError
+
+
+def read_text(path: str | Path, where: str) -> tuple[str, str]:
+    """(text, SHA-256 of the bytes) of a UTF-8 text file; a missing, unreadable or binary file is
+    a :class:`~sts_pin.params.ParameterError` starting with ``where``."""
+    try:
+        raw = Path(path).read_bytes()
+    except OSError as exc:
+        raise ParameterError(f"{where}: cannot be read ({exc.strerror or exc})") from None
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        text = "\0"
+    if "\0" in text:
+        raise ParameterError(f"{where}: not a text file")
+    return text, hashlib.sha256(raw).hexdigest()
+
+
+def parse_toml(text: str, where: str) -> dict:
+    """TOML text as a dict (``tomllib``, or ``tomli`` on Python 3.10)."""
+    try:
+        import tomllib
+    except ModuleNotFoundError:  # Python 3.10
+        import tomli as tomllib
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ParameterError(f"{where}: not valid TOML ({exc})") from None
