@@ -24,9 +24,10 @@ class Observer:
         t = np.atleast_1d(np.asarray(t, dtype=float))
         parts = system.unpack(X)
         qv, vv, qa, va, z = (parts[k].T for k in ("q_v", "v_v", "q_a", "v_a", "integral"))
-        mv, ma, pid = system.model_v, system.model_a, system.pid
+        mv, ma = system.model_v, system.model_a
         n = t.size
-        tau_pid, tau_net = np.empty((n, 3)), np.empty((n, 3))
+        tau_pid, tau_net, tau_subject, tau_assist = (np.zeros((n, 3)) for _ in range(4))
+        subject, device = system.subject_torque_signal, system.has("assist")
         comb, com_v, com_a, com_a_vel, grf = (np.empty((n, 2)) for _ in range(5))
         seat_force, moment = np.empty(n), np.empty(n)
         for k in range(n):
@@ -34,15 +35,21 @@ class Observer:
             com_v[k] = mv.body.com(qv[k])
             c_a, J_a = ma.body.com_jacobian(qa[k])
             com_a[k], com_a_vel[k] = c_a, J_a @ va[k]
-            tau_pid[k] = pid.output(z[k], qv[k], vv[k], qa[k], va[k])
-            tau_net[k] = ma.net_torque(qa[k], va[k], tau_pid[k])
+            # the drive of model-A: the PID torque, or the muscles' torque in a run with muscles
+            sig = system.signals(float(t[k]), X[:, k])
+            tau_pid[k], tau_drive = sig["model_a.pid.torque"], sig[system.torque_signal]
+            tau_subject[k] = sig[subject]
+            if device:
+                tau_assist[k] = sig["assist.torque"]
+            tau_net[k] = ma.net_torque(qa[k], va[k], tau_drive)
             seat_force[k] = ma.seat_force(qa[k], va[k])[0]
-            acc = ma.acceleration(qa[k], va[k], tau_pid[k])
+            acc = ma.acceleration(qa[k], va[k], tau_drive)
             grf[k], moment[k] = ma.body.ground_reaction(qa[k], va[k], acc, seat_force[k])
         loaded = grf[:, 1] >= UNLOADED_FORCE
         cop_x = np.where(loaded, moment / np.where(loaded, grf[:, 1], 1.0), np.nan)
         return {"time": t, "angles_v": qv, "angles_a": qa, "rates_v": vv, "rates_a": va,
                 "integral": z, "tau_pid": tau_pid, "tau_net": tau_net,
+                "tau_subject": tau_subject, "tau_assist": tau_assist,
                 "power_pid": tau_pid * va + 0.0, "power_net": tau_net * va + 0.0,
                 "comb": comb, "com_v": com_v, "com_a": com_a, "com_a_vel": com_a_vel,
                 "seat_force": seat_force, "grf": grf, "cop_x": cop_x, "loaded": loaded,

@@ -12,6 +12,10 @@ Column names and units are those of the CSV files (thesis convention, DESIGN.md 
   ``com_a_vx, com_a_vy`` (m/s), ``seat_fy, grf_x, grf_y`` (N), ``cop_x`` (m; NaN while the foot
   is unloaded).
 - ``summary.json``: events, peaks, solver statistics and every parameter used.
+- ``muscles.csv`` (runs with ``--muscles``): ``time``, then per muscle (``hill``)
+  ``<name>_excitation, _activation, _fibre_length, _fibre_velocity, _force`` and per joint
+  ``<joint>_shortfall``, or per joint unit (``alternate-hill``) its forces, GTO and spindle
+  signals (:mod:`sts_pin.muscles.records`).
 """
 from __future__ import annotations
 
@@ -41,6 +45,11 @@ class Tables:
     torques: dict[str, np.ndarray]
     com: dict[str, np.ndarray]
     summary: dict
+    muscles: dict[str, np.ndarray] | None = None
+    """``muscles.csv`` columns (runs with muscles; sts_pin.muscles.records), else None."""
+    assist: dict[str, np.ndarray] | None = None
+    """``assist.csv`` columns (runs with an assistive device: per joint ``<joint>_device``,
+    ``<joint>_subject``, ``<joint>_subject_without_device`` in N m), else None."""
 
     @property
     def time(self) -> np.ndarray:
@@ -68,4 +77,16 @@ def load_tables(directory: str | Path) -> Tables:
         raise FileNotFoundError(f"{directory}: not an sts-pin output folder (no summary.json)")
     parts = {key: read_csv(directory / name, cols) for key, (name, cols) in FILES.items()}
     summary = json.loads((directory / "summary.json").read_text())
-    return Tables(summary=summary, **parts)
+    return Tables(summary=summary, **optional_tables(directory), **parts)
+
+
+def optional_tables(directory: Path) -> dict[str, dict[str, np.ndarray]]:
+    """``muscles.csv`` and ``assist.csv`` of a folder, for the runs that write them."""
+    extra = {}
+    for key in ("muscles", "assist"):
+        path = Path(directory) / f"{key}.csv"
+        if path.is_file():
+            with open(path) as f:
+                header = f.readline().strip().split(",")
+            extra[key] = read_csv(path, header)
+    return extra
