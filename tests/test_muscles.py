@@ -293,7 +293,8 @@ def alternate_run():
 def hill_rise():
     """The nine-muscle run of the default motion up to just before the ankle shortfall."""
     cfg = SimulationConfig(muscles="hill")
-    return sts_pin.simulate(cfg.replace(solver=dataclasses.replace(cfg.solver, t_end=0.85)))
+    # the ankle shortfall begins at 0.77 s since the seat-off plan (issue 7) holds the seat longer
+    return sts_pin.simulate(cfg.replace(solver=dataclasses.replace(cfg.solver, t_end=0.75)))
 
 
 def test_alternate_hill_default_run_tracks_and_records_sensors(alternate_run):
