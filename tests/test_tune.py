@@ -97,3 +97,45 @@ def test_cli_tune_writes_a_runnable_config(tmp_path, capsys):
     assert main(["tune", "--out", str(tmp_path / "bad"), "--budget", "1"]) == 2
     assert "--budget" in capsys.readouterr().err
     assert not (tmp_path / "bad").exists()
+
+
+def test_each_penalty_at_hand_computed_points():
+    """A synthetic run with one known violation of each constraint (module docstring weights)."""
+    from types import SimpleNamespace
+
+    config = sts_pin.SimulationConfig()
+    n = 401
+    t = np.linspace(0.0, 4.0, n)
+    upright = np.radians([90.0, 0.0, 0.0])
+    angles = np.tile(upright, (n, 1))
+    angles[-1] = np.radians([100.0, 0.0, 0.0])  # final ankle 10 deg off upright: 2 deg past 8
+    angles_v = angles.copy()
+    angles_v[200, 1] += np.radians(3.5)  # knee tracking 3.5 deg: 0.5 past the thesis's 3
+    comb = np.tile([0.1, 0.95], (n, 1))
+    com_a = comb.copy()
+    com_a[100] += [0.025, 0.0]  # 2.5 cm COM error: 0.5 cm past 2 cm
+    com_a_vel = np.zeros((n, 2))
+    com_a_vel[50] = [-0.5, 0.0]  # the movement
+    com_a_vel[-1] = [0.02, 0.0]  # still moving 2 cm/s at the end: 1 cm/s past 1 cm/s
+    seat = np.where(t < 1.12, 300.0, 0.0)  # seat-off at 1.12 s: 20 % of 3.11 s from 0.5 s
+    grf = np.tile([0.0, 500.0], (n, 1))
+    grf[300, 1] = -201.0  # a ground pulling 201 N: 200 N past the 1 N threshold
+    cop = np.full(n, 0.1)
+    cop[150] = 0.17  # 2 cm past heel − margin (0.15 m)
+    cushion_v = np.zeros((n, 3))
+    cushion_v[10, 2] = 0.95  # 5 % past 90 %
+    run = SimpleNamespace(time=t, tau_net=np.zeros((n, 3)), grf=grf, cop_x=cop,
+                          cushion_v=cushion_v, cushion_a=np.zeros((n, 3)), com_a=com_a, comb=comb,
+                          angles_v=angles_v, angles_a=angles, com_a_vel=com_a_vel, seat_force=seat)
+    s = score(run, config)
+    p = s["penalties"]
+    integral = np.trapezoid(np.where(np.arange(n) == 150, 0.02, 0.0), t)  # one 2 cm spike
+    assert p["cop"] == pytest.approx(10 * 2.0 + 10 * integral / 0.01)
+    assert p["pulling_ground"] == pytest.approx(10 * 200 / 100)
+    assert p["cushion"] == pytest.approx(100 * 0.05 / 0.1)
+    assert p["com_tracking"] == pytest.approx(100 * 0.5)
+    assert p["joint_tracking"] == pytest.approx(10 * 0.5)
+    assert p["upright_end"] == pytest.approx(10 * 2.0 + 10 * 1.0)
+    assert s["seat_off_fraction"] == pytest.approx((1.12 - 0.5) / 3.11, abs=0.004)
+    assert p["seat_off"] == pytest.approx(10 * (0.25 - s["seat_off_fraction"]) / 0.05)
+    assert s["effort"] == 0.0 and s["feasible"] is False
