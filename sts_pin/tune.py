@@ -43,6 +43,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from scipy.integrate import trapezoid
 
 from .params import JOINTS, ParameterError, SimulationConfig
 
@@ -174,7 +175,7 @@ def score(result, config: SimulationConfig, objective: str = "effort") -> dict:
     t = result.time
     mass = config.body.subject_mass
     span = t[-1] - t[0]
-    effort = float(np.trapezoid(((result.tau_net / mass) ** 2).sum(axis=1), t) / span)
+    effort = float(trapezoid(((result.tau_net / mass) ** 2).sum(axis=1), t) / span)
     toe, heel = foot_bounds(config.foot, config.body.link("foot").length)
     loaded = result.grf[:, 1] >= UNLOADED_FORCE
     excess = cop_excess(result.cop_x, loaded, toe, heel, config.foot.cop_margin)
@@ -188,7 +189,7 @@ def score(result, config: SimulationConfig, objective: str = "effort") -> dict:
     tr = config.trajectory
     frac = None if seat_off is None else (seat_off - tr.start_time) / tr.duration
     p = {
-        "cop": 10.0 * excess.max() / 0.01 + 10.0 * np.trapezoid(excess, t) / 0.01,
+        "cop": 10.0 * excess.max() / 0.01 + 10.0 * trapezoid(excess, t) / 0.01,
         "pulling_ground": 10.0 * pull / 100.0,
         "cushion": 100.0 * max(0.0, cushion - 0.9) / 0.1,
         "com_tracking": 100.0 * max(0.0, com_err - 0.02) / 0.01,

@@ -3,6 +3,7 @@ import json
 import math
 
 import numpy as np
+from scipy.integrate import trapezoid
 import pytest
 
 import sts_pin
@@ -45,7 +46,7 @@ def test_score_of_the_default_run(default_run):
     config = sts_pin.SimulationConfig()
     s = score(default_run, config)
     t = default_run.time
-    effort = np.trapezoid(((default_run.tau_net / 72.6) ** 2).sum(axis=1), t) / (t[-1] - t[0])
+    effort = trapezoid(((default_run.tau_net / 72.6) ** 2).sum(axis=1), t) / (t[-1] - t[0])
     assert s["effort"] == pytest.approx(effort)
     excess = s["max_cop_excess_m"]
     # on the output grid; the summary's is refined on the solver's dense output
@@ -129,7 +130,7 @@ def test_each_penalty_at_hand_computed_points():
                           angles_v=angles_v, angles_a=angles, com_a_vel=com_a_vel, seat_force=seat)
     s = score(run, config)
     p = s["penalties"]
-    integral = np.trapezoid(np.where(np.arange(n) == 150, 0.02, 0.0), t)  # one 2 cm spike
+    integral = trapezoid(np.where(np.arange(n) == 150, 0.02, 0.0), t)  # one 2 cm spike
     assert p["cop"] == pytest.approx(10 * 2.0 + 10 * integral / 0.01)
     assert p["pulling_ground"] == pytest.approx(10 * 200 / 100)
     assert p["cushion"] == pytest.approx(100 * 0.05 / 0.1)
