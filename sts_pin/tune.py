@@ -435,9 +435,34 @@ def _plot_before_after(path: Path, before, tuned, base, best, note,
 
 # ---- command line ----------------------------------------------------------------------------
 
+def check_tune_dir(directory: str, force: bool) -> Path:
+    """``--out`` of ``sts-pin tune``, checked before the search: absent or empty, or with
+    ``force`` an earlier tune folder (one holding ``tune.json``)."""
+    from .outputs import OutputError, check_parent
+
+    d = Path(directory).expanduser().absolute()
+    if d.exists() or d.is_symlink():
+        if not d.is_dir():
+            raise OutputError(f"--out {directory}: exists and is not a folder")
+        if any(d.iterdir()):
+            if not force:
+                raise OutputError(f"--out {directory}: the folder exists and is not empty; "
+                                  f"use --force to replace it")
+            if not (d / "tune.json").is_file():
+                raise OutputError(f"--out {directory}: not an sts-pin tune folder (no tune.json); "
+                                  f"refusing to replace it, even with --force")
+    try:
+        check_parent(d)
+    except OutputError as exc:
+        raise OutputError(f"--out {exc}") from None
+    return d
+
+
 def _run(args) -> int:
     from .cli import apply_override, load_config
+    from .outputs import replaced_dir
 
+    out = check_tune_dir(args.out, args.force)
     base = load_config(args.config) if args.config else SimulationConfig()
     for assignment in args.set or []:
         base = apply_override(base, assignment)
@@ -448,7 +473,8 @@ def _run(args) -> int:
     result = tune(base, budget=args.budget, workers=args.workers, seed=args.seed,
                   free_duration=args.free_duration, free_start=args.free_start, sigma=args.sigma,
                   popsize=args.popsize, progress=not args.no_progress, objective=args.objective)
-    report = write_outputs(Path(args.out), base, result, settings)
+    with replaced_dir(out) as tmp:  # a failure or Ctrl-C leaves no half-written folder
+        report = write_outputs(tmp, base, result, settings)
     s = result.best_score
     print(f"wrote {args.out}/ ({result.evaluations} runs in {result.wall_seconds:.1f} s, "
           f"{report['seconds_per_evaluation']:.3f} s each)")
@@ -462,7 +488,8 @@ def _run(args) -> int:
 
 def register(subparsers) -> None:
     p = subparsers.add_parser("tune", help="CNS learning: CMA-ES over COMB shape, seat-off plan and CNS gains")
-    p.add_argument("--out", required=True, help="output folder")
+    p.add_argument("--out", required=True, help="output folder (must not exist or be empty, unless --force)")
+    p.add_argument("--force", action="store_true", help="replace an earlier sts-pin tune folder")
     p.add_argument("--budget", type=int, default=240, help="evaluations (whole generations; default 240)")
     p.add_argument("--workers", type=int, default=1, help="local processes evaluating in parallel")
     p.add_argument("--seed", type=int, default=1, help="CMA-ES seed (>= 1; default 1)")

@@ -98,6 +98,14 @@ def test_cli_tune_writes_a_runnable_config(tmp_path, capsys):
     assert main(["tune", "--out", str(tmp_path / "bad"), "--budget", "1"]) == 2
     assert "--budget" in capsys.readouterr().err
     assert not (tmp_path / "bad").exists()
+    # an existing tune folder is replaced only with --force, and a run folder never
+    tiny = ["--budget", "2", "--popsize", "2", "--no-progress"]
+    assert main(["tune", "--out", str(out)] + tiny) == 2
+    assert "use --force" in capsys.readouterr().err
+    assert main(["tune", "--out", str(again), "--force"] + tiny) == 2
+    assert "not an sts-pin tune folder" in capsys.readouterr().err
+    assert main(["tune", "--out", str(out), "--force"] + tiny) == 0
+    assert json.loads((out / "tune.json").read_text())["evaluations"] == 2
 
 
 def test_each_penalty_at_hand_computed_points():
