@@ -15,6 +15,7 @@ Signal names follow the labels: ``model_a.q``, ``model_a.pid.torque``, ``muscles
 """
 from __future__ import annotations
 
+import inspect
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -66,7 +67,8 @@ class BodyComponent:
     ``inputs`` are passed to ``model.acceleration(q, v, *inputs)`` in order. ``torque_input``
     names the signal of the joint torque driving the body (model-A: the PID torque, or the
     muscles' torque when a run has muscles); its partial is M⁻¹ (from the model's
-    ``acceleration_partials``). Model-V's inputs (COMB) depend on time only.
+    ``acceleration_partials``). Model-V's inputs (COMB) depend on time only. A model whose
+    ``acceleration`` takes a ``t`` keyword (e.g. a time-planned CNS) gets the time too.
     """
 
     def __init__(self, model, inputs: tuple[str, ...], torque_input: str | None = None):
@@ -77,6 +79,7 @@ class BodyComponent:
         self.torque_input = torque_input
         self.outputs = ()
         self.state_outputs = {f"{self.name}.q": _Q, f"{self.name}.v": _V}
+        self._timed = "t" in inspect.signature(model.acceleration).parameters
         self._dx = np.empty(6)
         self._jac = np.zeros((6, 6))
         self._jac[_Q, _V] = np.eye(3)
@@ -85,12 +88,18 @@ class BodyComponent:
         q, v = x[_Q], x[_V]
         dx = self._dx.copy()
         dx[_Q] = v
-        dx[_V] = self.model.acceleration(q, v, *(u[name] for name in self.inputs))
+        args = [u[name] for name in self.inputs]
+        if self._timed:
+            dx[_V] = self.model.acceleration(q, v, *args, t=t)
+        else:
+            dx[_V] = self.model.acceleration(q, v, *args)
         return dx, {}
 
     def partials(self, t, x, u) -> Partials:
         q, v = x[_Q], x[_V]
-        parts = self.model.acceleration_partials(q, v, *(u[name] for name in self.inputs))
+        args = [u[name] for name in self.inputs]
+        parts = (self.model.acceleration_partials(q, v, *args, t=t) if self._timed
+                 else self.model.acceleration_partials(q, v, *args))
         jac = self._jac.copy()
         jac[_V, _Q], jac[_V, _V] = parts[0], parts[1]
         out = Partials(dx_dx=jac)

@@ -99,3 +99,22 @@ def test_static_equilibrium_at_t0(built):
     assert np.abs(dx).max() < 1e-9
     assert init.ik_residual < 1e-9
     assert init.pd_sag == pytest.approx(59.44 * 9.81 / 1e6)
+
+
+def test_a_timed_model_gets_the_time():
+    """A body model whose acceleration takes ``t`` (a time-planned CNS) receives the system's t."""
+    from sts_pin.components import BodyComponent
+
+    class Timed:
+        name = "timed"
+        state_labels = tuple(f"{k}[{j}]" for k in "qv" for j in ("ankle", "knee", "hip"))
+
+        def acceleration(self, q, v, t=0.0):
+            return np.full(3, t)
+
+        def acceleration_partials(self, q, v, t=0.0):
+            return np.zeros((3, 3)), np.zeros((3, 3))
+
+    comp = BodyComponent(Timed(), ())
+    dx, _ = comp.evaluate(0.7, np.zeros(6), {})
+    np.testing.assert_allclose(dx[3:], 0.7)
