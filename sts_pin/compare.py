@@ -180,7 +180,7 @@ def write_outputs(runs: list[dict], directory: Path) -> None:
                         parts.append(f"{joint} from {s['intervals'][0][0]:.2f} s, up to "
                                      f"{s['peak_N_m']:.0f} N m at {s['peak_time']:.2f} s")
                 if parts:
-                    lines.append(f"  - before it, the muscles fell short of the PID demand: "
+                    lines.append("  - before it, the muscles fell short of the PID demand: "
                                  + "; ".join(parts))
     for r in runs:
         if r["result"] is None or r["model"] != "hill":
