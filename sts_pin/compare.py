@@ -1,7 +1,7 @@
 """``sts-pin compare --out DIR``: the muscles-on/off comparison against thesis Table 7 (§6.3).
 
-Runs the default sit-to-stand, and the feasible motion (``examples/feasible.json``) where it
-exists, each with ``--muscles none``, ``alternate-hill`` and ``hill``, and writes
+Runs the default sit-to-stand, and the feasible motion (``examples/feasible.json`` or
+``.toml``) where it exists, each with ``--muscles none``, ``alternate-hill`` and ``hill``, and writes
 ``table7.csv``, ``table7.md`` and ``figures/torque_profiles.png`` (and ``.svg``). Every column is
 the net joint torque of model-A (eq 29-31). For one motion the net torque is fixed by inverse
 dynamics whatever drives the joints, so columns can only differ through the motion: the table
@@ -34,10 +34,12 @@ TABLE7 = (
 
 
 def default_feasible() -> Path | None:
+    """``examples/feasible.json`` (or ``.toml``) beside the working folder or the package."""
     for base in (Path.cwd(), Path(__file__).resolve().parents[1]):
-        path = base / "examples" / "feasible.json"
-        if path.is_file():
-            return path
+        for name in ("feasible.json", "feasible.toml"):
+            path = base / "examples" / name
+            if path.is_file():
+                return path
     return None
 
 

@@ -519,3 +519,22 @@ def test_compliant_tendons_destabilise_table6_pid_at_the_start():
     assert np.linalg.eigvals(system.jacobian(0.0, init.x)).real.max() > 10.0
     system, init = sts_pin.build(SimulationConfig(muscles="hill"))
     assert np.linalg.eigvals(system.jacobian(0.0, init.x)).real.max() < 1e-6
+
+
+def test_compare_runs_the_feasible_motion_when_given(tmp_path, monkeypatch):
+    """A feasible-motion file adds a second motion: here a short default-like scenario."""
+    from sts_pin import compare
+    cfg = SimulationConfig()
+    scenario = tmp_path / "examples" / "feasible.json"
+    scenario.parent.mkdir()
+    data = cfg.to_dict()
+    data["solver"]["t_end"] = 0.6
+    scenario.write_text(json.dumps(data))
+    monkeypatch.chdir(tmp_path)
+    assert compare.default_feasible().resolve() == scenario.resolve()
+    names = [name for name, _ in compare.motions(compare.default_feasible())]
+    assert names == ["default", "feasible"]
+    lines = []
+    runs = compare.run_all(compare.default_feasible(), ("none",), progress=lines.append)
+    assert [r["motion"] for r in runs] == ["default", "feasible"] and len(lines) == 2
+    assert runs[1]["result"].time[-1] == pytest.approx(0.6)
