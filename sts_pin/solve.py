@@ -116,7 +116,8 @@ def solve(system: System, x0: np.ndarray, config: SimulationConfig) -> tuple[Sol
         model, joint, frac = system.worst_cushion(sol.y_events[0][0])
         raise SimulationError(
             f"{model} {joint} cushion reached its maximum permissible deformation (Table 5) at "
-            f"t = {t_hit:.4f} s; the motion is infeasible for these parameters", t_hit)
+            f"t = {t_hit:.4f} s; the motion is infeasible for these parameters"
+            + system.failure_notes(sol.t, sol.y), t_hit)
     if sol.status != 0:
         t_fail = float(sol.t[-1]) if sol.t.size else 0.0
         raise SimulationError(f"solver {s.method} failed at t = {t_fail:.4f} s: {sol.message}", t_fail)

@@ -166,6 +166,19 @@ class System:
                 dsig[out] = d_out
         return jac
 
+    def failure_notes(self, times: np.ndarray, states: np.ndarray) -> str:
+        """What components with a ``failure_note`` say about a failed run's samples
+        (``states``: n_states × n), e.g. the muscles' shortfall; "" if nothing."""
+        notes = []
+        for comp, s in self._order:
+            if not hasattr(comp, "failure_note") or not len(times):
+                continue
+            sigs = [self.signals(float(t), states[:, k]) for k, t in enumerate(times)]
+            note = comp.failure_note(np.asarray(times), states[s].T, sigs)
+            if note:
+                notes.append(note)
+        return "".join(f"; {n}" for n in notes)
+
     def state_signal(self, x: np.ndarray, name: str) -> np.ndarray:
         """A state-copy signal (``model_a.q`` …) of a state or of a time series (columns = time)."""
         return x[self._state_signals[name]]

@@ -324,8 +324,9 @@ def test_hill_run_start_is_static_and_signals_stay_in_range(hill_rise):
 def test_default_motion_with_nine_muscles_fails_for_want_of_dorsiflexors():
     """Seat-off with the COM far behind the ankle asks more dorsiflexion than tib_ant gives
     (DESIGN.md §2): the run must fail with the cushion error, not pass silently."""
-    with pytest.raises(sts_pin.SimulationError, match="ankle cushion"):
+    with pytest.raises(sts_pin.SimulationError, match="ankle cushion") as err:
         sts_pin.simulate(SimulationConfig(muscles="hill"))
+    assert "fell short of the PID's ankle demand from t = 0.8" in str(err.value)
 
 
 @pytest.mark.parametrize("model", ["hill", "alternate-hill"])

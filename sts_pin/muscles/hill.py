@@ -177,6 +177,22 @@ class HillMuscles:
         m = self.mechanics(q, v)
         return self.rule.solve(*self.allocation_problem(m, demand))[0].copy()
 
+    def failure_note(self, times, own, signals) -> str:
+        """The first shortfall of a failed run (its samples up to the failure), if any."""
+        from ..params import JOINTS
+        from .records import SHORTFALL_TOLERANCE
+        short = np.array([self.record(x, u[_Q], u[_V], u[_DEMAND])["shortfall"]
+                          for x, u in zip(own, signals)])
+        over = np.abs(short) > SHORTFALL_TOLERANCE
+        if not over.any():
+            return ""
+        k = int(np.argmax(over.any(axis=1)))
+        j = int(np.argmax(np.abs(short[k])))
+        later = min(int(np.searchsorted(times, times[k] + 0.1)), len(times) - 1)
+        return (f"the muscles fell short of the PID's {JOINTS[j]} demand from t = {times[k]:.2f} s "
+                f"({short[later, j]:+.0f} N m short at {times[later]:.2f} s; positive = more "
+                f"dorsiflexion/extension/flexion asked for than they give)")
+
     def record(self, a, q, v, demand) -> dict[str, np.ndarray]:
         """Per-muscle signals of one sample (SI units) and the torque shortfall (N m)."""
         m = self.mechanics(q, v)
