@@ -7,7 +7,9 @@ evaluated). It provides
 
 - ``evaluate(t, x, u) -> (dx, y)``: its state derivative and output signals from (t, its own
   state x, the input signals u by name);
-- ``partials(t, x, u) -> Partials``: ∂dx/∂x, ∂dx/∂u, ∂y/∂x, ∂y/∂u. Blocks left out are zero.
+- ``partials(t, x, u) -> Partials``: ∂dx/∂x, ∂dx/∂u, ∂y/∂x, ∂y/∂u. Blocks left out are zero;
+- optionally ``output_signals(t, x, u) -> y``: the outputs alone, cheaper than ``evaluate``
+  (the Jacobian needs only the signals).
 
 The system chains these into the Jacobian of the whole right-hand side; nothing outside
 :mod:`sts_pin.system` knows where a component sits in the global state vector (DESIGN.md §4).
@@ -59,6 +61,7 @@ class ComSource:
 
 
 _Q, _V = slice(0, 3), slice(3, 6)
+_NO_OUTPUTS: dict = {}
 
 
 class BodyComponent:
@@ -80,20 +83,20 @@ class BodyComponent:
         self.outputs = ()
         self.state_outputs = {f"{self.name}.q": _Q, f"{self.name}.v": _V}
         self._timed = "t" in inspect.signature(model.acceleration).parameters
-        self._dx = np.empty(6)
         self._jac = np.zeros((6, 6))
         self._jac[_Q, _V] = np.eye(3)
 
     def evaluate(self, t, x, u):
-        q, v = x[_Q], x[_V]
-        dx = self._dx.copy()
-        dx[_Q] = v
+        v = x[_V]
         args = [u[name] for name in self.inputs]
         if self._timed:
-            dx[_V] = self.model.acceleration(q, v, *args, t=t)
+            acc = self.model.acceleration(x[_Q], v, *args, t=t)
         else:
-            dx[_V] = self.model.acceleration(q, v, *args)
-        return dx, {}
+            acc = self.model.acceleration(x[_Q], v, *args)
+        return np.concatenate((v, acc)), _NO_OUTPUTS
+
+    def output_signals(self, t, x, u):
+        return _NO_OUTPUTS
 
     def partials(self, t, x, u) -> Partials:
         q, v = x[_Q], x[_V]

@@ -82,6 +82,8 @@ class System:
                     raise ValueError(f"signal {y!r} is produced twice")
                 known.add(y)
         self._order = [(c, self.layout.slices[c.name]) for c in self.components]
+        self._outputs = [(getattr(c, "output_signals", None) or (lambda t, x, u, c=c: c.evaluate(t, x, u)[1]), s)
+                         for c, s in self._order]
         self._state_items = list(self._state_signals.items())
         self.n_rhs = 0
         self.n_jac = 0
@@ -133,13 +135,16 @@ class System:
 
     def signals(self, t: float, x: np.ndarray) -> dict[str, np.ndarray]:
         """Every named signal at (t, x), e.g. ``model_a.pid.torque``."""
-        return self._evaluate(t, x)[1]
+        sig = {name: x[s] for name, s in self._state_items}
+        for out, s in self._outputs:
+            sig.update(out(t, x[s], sig))
+        return sig
 
     def jacobian(self, t: float, x: np.ndarray) -> np.ndarray:
         """∂(rhs)/∂x, chained from each component's own partials."""
         self.n_jac += 1
         n = self.layout.size
-        _, sig = self._evaluate(t, x)
+        sig = self.signals(t, x)
         cols = self._state_signals          # a state-copy signal's du/dx selects these columns
         dsig: dict[str, np.ndarray] = {}    # du/dx of the other signals that depend on x
         jac = np.zeros((n, n))

@@ -38,6 +38,10 @@ class JointPID:
         tau = self.kp * (qv - qa) + self.kd * (u["model_v.v"] - u["model_a.v"]) + self.ki * z
         return qv - qa, {"model_a.pid.torque": tau}
 
+    def output_signals(self, t, z, u):
+        return {"model_a.pid.torque": self.kp * (u["model_v.q"] - u["model_a.q"])
+                + self.kd * (u["model_v.v"] - u["model_a.v"]) + self.ki * z}
+
     def partials(self, t, z, u) -> Partials:
         """Constant: ∂ż/∂(θ_V, θ_A) = (I, −I); ∂τ_CR/∂(z, θ_V, ω_V, θ_A, ω_A) = (K_I, K_P, K_D, −K_P, −K_D)."""
         return self._partials

@@ -121,6 +121,9 @@ class AlternateHill:
         dx = self.A @ x + self.B_tau @ u[_DEMAND] + self.B_omega @ u[_V] + self.c
         return dx, {"muscles.torque": self.C @ x}
 
+    def output_signals(self, t, x, u):
+        return {"muscles.torque": self.C @ x}
+
     def partials(self, t, x, u) -> Partials:
         return self._partials
 

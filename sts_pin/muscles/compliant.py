@@ -86,6 +86,10 @@ class CompliantHillMuscles(HillMuscles):
         rate = curves.activation_rate_value(e, a, *self._act)
         return np.concatenate([rate, dft]), {"muscles.torque": R.T @ (self.fmax * ft)}
 
+    def output_signals(self, t, x, u):
+        L, R = self.geometry.length_and_moment_arms(u[_Q])
+        return {"muscles.torque": R.T @ (self.fmax * x[self._f])}
+
     def partials(self, t, x, u) -> Partials:
         a, ft = x[self._a], x[self._f]
         q, omega, demand = u[_Q], u[_V], u[_DEMAND]

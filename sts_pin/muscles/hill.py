@@ -131,6 +131,10 @@ class HillMuscles:
         rate = curves.activation_rate_value(e, a, *self._act)
         return rate, {"muscles.torque": RT @ (active * a + passive)}
 
+    def output_signals(self, t, a, u):
+        m = self.mechanics(u[_Q], u[_V], derivative=False)
+        return {"muscles.torque": m["R"].T @ self.forces(a, m)}
+
     def partials(self, t, a, u) -> Partials:
         q, v, demand = u[_Q], u[_V], u[_DEMAND]
         m = self.mechanics(q, v)
