@@ -2,8 +2,9 @@
 
 - ``alternate-hill``: the thesis's alternate Hill model (eq 5-12, Table 2), one series actuator
   per joint, with Golgi tendon organ and spindle signals (:mod:`.alternate_hill`);
-- ``hill``: nine De Groote 2016 musculotendons of OpenSim Moco's squat-to-stand leg
-  (:mod:`.hill`, :mod:`.curves`, :mod:`.geometry`, :mod:`.allocation`).
+- ``hill``: nine De Groote 2016 musculotendons of OpenSim Moco's squat-to-stand leg with rigid
+  (:mod:`.hill`) or compliant (:mod:`.compliant`) tendons (:mod:`.curves`, :mod:`.geometry`,
+  :mod:`.allocation`); outputs in :mod:`.records`.
 
 :func:`make_actuator` builds the component of a run (None for ``none``). The simulator never
 imports OpenSim; the geometry comes from ``sts_pin/data``.
