@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import csv
 import dataclasses
-import os
 import shutil
 import tempfile
 import time as _time
@@ -196,29 +195,42 @@ def write_outputs(runs: list[dict], directory: Path) -> None:
     plot_torque_profiles(runs, directory / "figures")
 
 
+def check_compare_dir(directory: str, force: bool) -> Path:
+    """The output folder of ``sts-pin compare``: new or empty, or (``--force``) an earlier one."""
+    from .results import OutputError, check_output_dir
+
+    d = Path(directory).expanduser().absolute()
+    if d.is_dir() and any(d.iterdir()):
+        if not force:
+            raise OutputError(f"--out {directory}: the folder exists and is not empty; use --force "
+                              f"to replace it")
+        if not (d / "table7.md").is_file():
+            raise OutputError(f"--out {directory}: not an sts-pin compare folder (no table7.md); "
+                              f"refusing to replace it, even with --force")
+        return d
+    return check_output_dir(d)
+
+
 def _compare(args) -> int:
+    from .results import replace_dir
+
     feasible = Path(args.feasible) if args.feasible else default_feasible()
     if args.feasible and not feasible.is_file():
         raise ParameterError(f"--feasible {args.feasible}: no such file")
-    out = Path(args.out)
     models = tuple(m.strip() for m in args.muscles.split(",")) if args.muscles else MUSCLE_MODELS
     for m in models:
         if m not in MUSCLE_MODELS:
             raise ParameterError(f"--muscles: unknown muscle model {m!r}; allowed: {', '.join(MUSCLE_MODELS)}")
+    out = check_compare_dir(args.out, args.force)
     runs = run_all(feasible, models)
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
     try:
         write_outputs(runs, tmp)
-        out.mkdir(exist_ok=True)
-        for f in tmp.iterdir():
-            target = out / f.name
-            if target.is_dir():
-                shutil.rmtree(target)
-            os.replace(f, target)
+        replace_dir(tmp, out)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
-    print(f"wrote {out}/table7.md, table7.csv, figures/torque_profiles.png")
+    print(f"wrote {args.out}/table7.md, table7.csv, figures/torque_profiles.png")
     return 0
 
 
@@ -229,6 +241,7 @@ def register(sub) -> None:
                    help="parameters of the feasible motion (default: examples/feasible.json if present)")
     p.add_argument("--muscles", default=None, metavar="LIST",
                    help="comma-separated muscle models (default: none,alternate-hill,hill)")
+    p.add_argument("--force", action="store_true", help="replace an earlier compare folder")
     p.set_defaults(func=_compare)
 
 

@@ -539,3 +539,25 @@ def test_compare_runs_the_feasible_motion_when_given(tmp_path, monkeypatch):
     runs = compare.run_all(compare.default_feasible(), ("none",), progress=lines.append)
     assert [r["motion"] for r in runs] == ["default", "feasible"] and len(lines) == 2
     assert runs[1]["result"].time[-1] == pytest.approx(0.6)
+
+
+def test_compare_refuses_a_non_empty_folder(tmp_path, capsys):
+    from sts_pin.cli import main
+    out = tmp_path / "cmp"
+    out.mkdir()
+    (out / "notes.txt").write_text("mine")
+    assert main(["compare", "--out", str(out), "--muscles", "none"]) == 2
+    assert "exists and is not empty" in capsys.readouterr().err
+    assert main(["compare", "--out", str(out), "--muscles", "none", "--force"]) == 2
+    assert "not an sts-pin compare folder" in capsys.readouterr().err
+    assert (out / "notes.txt").read_text() == "mine"
+
+
+def test_compare_cli_end_to_end(tmp_path, capsys):
+    from sts_pin.cli import main
+    out = tmp_path / "cmp"
+    assert main(["compare", "--out", str(out), "--muscles", "none"]) == 0
+    printed = capsys.readouterr().out
+    assert "[1/1] default  muscles=none" in printed
+    assert {p.name for p in out.iterdir()} >= {"table7.md", "table7.csv", "figures"}
+    assert main(["compare", "--out", str(out), "--muscles", "none", "--force"]) == 0
