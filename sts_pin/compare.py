@@ -30,6 +30,8 @@ TABLE7 = (
     ("hip", "extension", -1, -91.0, 2.5, "-91 N m at 2.5 s"),
 )
 """Thesis Table 7 ("torque profiles obtained"), positive = dorsiflexion/extension/flexion."""
+PEAK_FLOOR = 0.05
+"""A torque peak smaller than this (N m) in a row's direction counts as none."""
 
 
 def default_feasible() -> Path | None:
@@ -126,11 +128,11 @@ def table_rows(runs: list[dict]):
                 if before is not None:
                     value, t = peak(before.time, before.tau_net[:, j], sign)
                     text += (f" (until {before.time[-1]:.2f} s: {value:.1f} N m at {t:.2f} s)"
-                             if sign * value > 0 else f" (until {before.time[-1]:.2f} s: none)")
+                             if sign * value > PEAK_FLOOR else f" (until {before.time[-1]:.2f} s: none)")
                 cells.append(text)
                 continue
             value, t = peak(r["result"].time, r["result"].tau_net[:, j], sign)
-            if sign * value > 0:
+            if sign * value > PEAK_FLOOR:
                 cells.append(f"{value:.1f} N m at {t:.2f} s")
             else:
                 cells.append(f"none (closest {value:.1f} N m at {t:.2f} s)")
