@@ -13,6 +13,7 @@ import warnings
 from importlib import metadata
 
 from .params import METHODS, MUSCLE_MODELS, ParameterError, SimulationConfig
+from .files import read_text
 from .paramtree import from_toml, set_path
 
 #: Options that are shorthands for a parameter path (conflicting with ``--set`` of that path).
@@ -31,24 +32,10 @@ def apply_override(config: SimulationConfig, assignment: str) -> SimulationConfi
     return set_path(config, path.strip(), text.strip())
 
 
-def _read_text(path: str, option: str) -> str:
-    try:
-        raw = open(path, "rb").read()
-    except OSError as exc:
-        raise ParameterError(f"{option} {path}: cannot be read ({exc.strerror})") from None
-    try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError:
-        raise ParameterError(f"{option} {path}: not a text file") from None
-    if "\0" in text:
-        raise ParameterError(f"{option} {path}: not a text file")
-    return text
-
-
 def load_config(path: str) -> SimulationConfig:
     """A config from a TOML scenario (``.toml``, e.g. a run's ``scenario.toml``), a JSON file of
     parameters, or a run's ``summary.json``."""
-    text = _read_text(path, "--config")
+    text = read_text(path, f"--config {path}")[0]
     if path.lower().endswith(".toml"):
         try:
             return from_toml(text, f"--config {path}")
@@ -67,8 +54,33 @@ def load_config(path: str) -> SimulationConfig:
         raise ParameterError(f"--config {path}: {exc}") from None
 
 
+def _assist(config: SimulationConfig, spec: str) -> SimulationConfig:
+    """``--assist knee-spring:K`` (N m/rad), ``profile:CSV`` (time,ankle,knee,hip in N m) or
+    ``seat-lift:F`` (N)."""
+    from pathlib import Path
+    kind, _, value = spec.partition(":")
+    number = None
+    try:
+        number = float(value)
+    except ValueError:
+        pass
+    if kind == "knee-spring" and number is not None:
+        return set_path(config, "assist", {"kind": "spring", "stiffness": (0.0, number, 0.0)})
+    if kind == "profile" and value:
+        config = set_path(config, "assist", {"kind": "profile", "profile_csv": str(Path(value).resolve())})
+        from .elements.assist import read_profile
+        read_profile(config.assist.profile_csv)  # an unreadable file fails before the run
+        return config
+    if kind == "seat-lift" and number is not None:
+        return set_path(config, "assist", {"kind": "seat_lift", "lift_force": number})
+    raise ParameterError(f"--assist expects knee-spring:K (N m/rad), profile:CSV or seat-lift:F (N), "
+                         f"got {spec!r}")
+
+
 def _conflicts(args) -> None:
     paths = [a.split("=", 1)[0].strip() for a in (args.set or [])]
+    if args.assist and any(p.startswith("assist.") for p in paths):
+        raise ParameterError("--assist conflicts with --set assist.*: give the device once")
     for dest, path in SHORTHANDS.items():
         given = getattr(args, dest)
         if given in (None, False):
@@ -90,9 +102,16 @@ def config_from_args(args) -> SimulationConfig:
     if args.trajectory:  # a CSV replaces the parametric COMB, whatever the config held
         config = config.replace(trajectory=SimulationConfig().trajectory,
                                 trajectory_csv=args.trajectory, trajectory_csv_sha256=None)
+    if args.motion == "stand-to-sit":
+        from .motion import stand_to_sit
+        config = stand_to_sit(config)
+    elif args.motion == "sit-to-stand" and config.motion != "sit-to-stand":
+        raise ParameterError("--motion sit-to-stand conflicts with the config's motion = stand-to-sit")
     if (args.height, args.mass, args.legs) != (None, None, None):
         from .subject import scale_subject
         config = scale_subject(config, args.height, args.mass, args.legs)
+    if args.assist:
+        config = _assist(config, args.assist)
     flags = {"method": args.method, "rtol": args.rtol, "atol": args.atol, "dt": args.dt,
              "t_end": args.t_end, "ankle_deg": args.ankle_deg}
     if args.fd_jacobian:
@@ -140,7 +159,11 @@ def _simulate(args) -> int:
         print(f"  {joint:5s} net torque {p['min_N_m']:8.1f} .. {p['max_N_m']:7.1f} N m, "
               f"max |theta_V - theta_A| {s['max_tracking_error_deg'][joint]:.3f} deg")
     ev = s["events"]
-    print(f"  seat-off {_fmt(ev['seat_off'], ' s')}, end of rise {_fmt(ev['end_of_rise'], ' s')}, "
+    if s.get("motion") == "stand-to-sit":
+        events = f"seat contact {_fmt(ev['seat_contact'], ' s')}, end of descent {_fmt(ev['end_of_descent'], ' s')}"
+    else:
+        events = f"seat-off {_fmt(ev['seat_off'], ' s')}, end of rise {_fmt(ev['end_of_rise'], ' s')}"
+    print(f"  {events}, "
           f"max |COM-A - COMB| {s['max_com_tracking_error_m'] * 1e3:.1f} mm")
     behind = s["centre_of_pressure"]["behind_heel_intervals"]
     if behind:
@@ -148,8 +171,9 @@ def _simulate(args) -> int:
         print(f"  WARNING: centre of pressure behind the heel during {spans} "
               f"(max x = {s['centre_of_pressure']['max_cop_x_m']:.3f} m); a real foot would tip")
     outcome = s["outcome"]
-    if not outcome["stood_up"]:
-        print("sts-pin: warning: the body did not stand up: " + "; ".join(outcome["reasons"]),
+    if not outcome["completed"]:
+        what = "sit down" if s.get("motion") == "stand-to-sit" else "stand up"
+        print(f"sts-pin: warning: the body did not {what}: " + "; ".join(outcome["reasons"]),
               file=sys.stderr)
     return 0
 
@@ -229,13 +253,20 @@ def build_parser() -> argparse.ArgumentParser:
                      help="COMB from a time,x,y file (s, m) covering 0 to t-end, at rest at both ends")
     sim.add_argument("--ankle-deg", type=float, default=None,
                      help="seated ankle angle that picks the initial posture (default 90; with the "
-                          "thesis's body and COMB the seated postures run from 83.94 to 90)")
+                          "thesis's body and COMB the seated postures run from 84.07 to 90)")
+    sim.add_argument("--motion", choices=("sit-to-stand", "stand-to-sit"), default=None,
+                     help="stand-to-sit starts upright and runs the COMB path backwards onto the seat")
     sim.add_argument("--height", type=float, default=None,
                      help="scale the body to a subject this tall, m (1.0-2.3; the thesis's: 1.72)")
     sim.add_argument("--mass", type=float, default=None,
                      help="scale the body to a subject this heavy, kg (20-250; the thesis's: 72.6)")
     sim.add_argument("--legs", type=int, choices=(1, 2), default=None,
                      help="1: the thesis's chain (the trunk on one leg); 2: both legs lumped in the chain")
+    sim.add_argument("--assist", metavar="DEVICE",
+                     help="an assistive device in parallel with the subject: knee-spring:K "
+                          "(N m/rad, rest at the straight knee), profile:CSV (time,ankle,knee,hip "
+                          "torques, N m) or seat-lift:F (N upward on the hip near the seat); "
+                          "other springs: --set assist.kind=spring --set assist.stiffness=(...)")
     sim.add_argument("--config", metavar="FILE",
                      help="start from these parameters: a TOML scenario (a run's scenario.toml "
                           "repeats it), a JSON file, or a run's summary.json")
@@ -273,6 +304,8 @@ def build_parser() -> argparse.ArgumentParser:
     register(sub)
     from .compare import register as register_compare
     register_compare(sub)
+    from .tune import register as register_tune
+    register_tune(sub)
     return parser
 
 

@@ -17,7 +17,6 @@ Signal names follow the labels: ``model_a.q``, ``model_a.pid.torque``, ``muscles
 """
 from __future__ import annotations
 
-import inspect
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -70,29 +69,30 @@ class BodyComponent:
     ``inputs`` are passed to ``model.acceleration(q, v, *inputs)`` in order. ``torque_input``
     names the signal of the joint torque driving the body (model-A: the PID torque, or the
     muscles' torque when a run has muscles); its partial is M⁻¹ (from the model's
-    ``acceleration_partials``). Model-V's inputs (COMB) depend on time only. A model whose
-    ``acceleration`` takes a ``t`` keyword (e.g. a time-planned CNS) gets the time too.
+    ``acceleration_partials``). Model-V's inputs (COMB) depend on time only.
     """
 
-    def __init__(self, model, inputs: tuple[str, ...], torque_input: str | None = None):
+    def __init__(self, model, inputs: tuple[str, ...], torque_input: str | None = None,
+                 pass_time: bool = False):
         self.model = model
+        self.pass_time = pass_time
+        """Also pass t, last, to the model (model-V's seat plan is a function of time)."""
         self.name = model.name
         self.state_labels = model.state_labels
         self.inputs = tuple(inputs)
         self.torque_input = torque_input
         self.outputs = ()
         self.state_outputs = {f"{self.name}.q": _Q, f"{self.name}.v": _V}
-        self._timed = "t" in inspect.signature(model.acceleration).parameters
         self._jac = np.zeros((6, 6))
         self._jac[_Q, _V] = np.eye(3)
 
+    def _args(self, t, u):
+        args = [u[name] for name in self.inputs]
+        return args + [t] if self.pass_time else args
+
     def evaluate(self, t, x, u):
         v = x[_V]
-        args = [u[name] for name in self.inputs]
-        if self._timed:
-            acc = self.model.acceleration(x[_Q], v, *args, t=t)
-        else:
-            acc = self.model.acceleration(x[_Q], v, *args)
+        acc = self.model.acceleration(x[_Q], v, *self._args(t, u))
         return np.concatenate((v, acc)), _NO_OUTPUTS
 
     def output_signals(self, t, x, u):
@@ -100,9 +100,7 @@ class BodyComponent:
 
     def partials(self, t, x, u) -> Partials:
         q, v = x[_Q], x[_V]
-        args = [u[name] for name in self.inputs]
-        parts = (self.model.acceleration_partials(q, v, *args, t=t) if self._timed
-                 else self.model.acceleration_partials(q, v, *args))
+        parts = self.model.acceleration_partials(q, v, *self._args(t, u))
         jac = self._jac.copy()
         jac[_V, _Q], jac[_V, _V] = parts[0], parts[1]
         out = Partials(dx_dx=jac)

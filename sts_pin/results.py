@@ -3,15 +3,13 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import shutil
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from .params import JOINTS, ParameterError
+from .outputs import OutputError, check_parent, replaced_dir
+from .params import JOINTS
 from .tables import FILES, Tables, write_csv
 
 
@@ -52,6 +50,12 @@ class Result:
     cushion_v: np.ndarray
     """Cushion deformation of model-V as a fraction of its maximum, (N, 3)."""
     cushion_a: np.ndarray
+    tau_subject: np.ndarray | None = None
+    """The subject's own joint torque (PID output, or the muscles' torque), N m."""
+    tau_assist: np.ndarray | None = None
+    """The assistive device's joint torque (zero without one), N m."""
+    baseline_subject: np.ndarray | None = None
+    """With a device: the subject's torque in the same run without it, on the same grid, N m."""
     muscles: dict | None = None
     """Per-muscle time series ({signal: N × n_muscles}, see sts_pin.muscles.records), or None."""
     summary: dict = field(default_factory=dict)
@@ -80,7 +84,9 @@ class Result:
         if self.muscles is not None:
             from .muscles.records import muscle_table
             muscles = muscle_table(self.muscles, self.time)[1]
-        return Tables(angles=angles, torques=torques, com=com, summary=self.summary, muscles=muscles)
+        assist = self.assist_table()[1] if self.baseline_subject is not None else None
+        return Tables(angles=angles, torques=torques, com=com, summary=self.summary, muscles=muscles,
+                      assist=assist)
 
     def state(self, label: str) -> np.ndarray:
         """One state's time series, by label (``result.state_labels`` lists them)."""
@@ -88,6 +94,16 @@ class Result:
             return self.states[:, self.state_labels.index(label)]
         except ValueError:
             raise KeyError(f"no state {label!r}; the states are: {', '.join(self.state_labels)}") from None
+
+    def assist_table(self) -> tuple[list[str], dict[str, np.ndarray]]:
+        """``assist.csv``: per joint the device's torque, the subject's torque with the device
+        and without it (the same motion run again without the device), N m."""
+        table = {"time": self.time}
+        for i, j in enumerate(JOINTS):
+            table[f"{j}_device"] = self.tau_assist[:, i]
+            table[f"{j}_subject"] = self.tau_subject[:, i]
+            table[f"{j}_subject_without_device"] = self.baseline_subject[:, i]
+        return list(table), table
 
     def write(self, directory: str | Path, force: bool = False) -> Path:
         """Write the CSVs, ``summary.json`` and the OpenSim files into ``directory``.
@@ -100,35 +116,29 @@ class Result:
         from . import opensim
 
         directory = check_output_dir(directory, force)
-        directory.parent.mkdir(parents=True, exist_ok=True)
         tables = self.tables()
-        tmp = Path(tempfile.mkdtemp(prefix=f".{directory.name}.", dir=directory.parent))
         try:
-            for key, (name, columns) in FILES.items():
-                write_csv(tmp / name, columns, getattr(tables, key))
-            if self.muscles is not None:
-                from .muscles.records import muscle_table
-                write_csv(tmp / "muscles.csv", *muscle_table(self.muscles, self.time))
-            opensim.write_mot(tmp / "motion.mot", tables)
-            opensim.write_sto(tmp / "moments.sto", tables)
-            (tmp / "summary.json").write_text(json.dumps(summary_json(self.summary), indent=2) + "\n")
-            if "parameters" in self.summary:
-                (tmp / "scenario.toml").write_text(scenario_toml(self.summary))
-            replace_dir(tmp, directory)
+            with replaced_dir(directory) as tmp:
+                for key, (name, columns) in FILES.items():
+                    write_csv(tmp / name, columns, getattr(tables, key))
+                opensim.write_mot(tmp / "motion.mot", tables)
+                opensim.write_sto(tmp / "moments.sto", tables)
+                if self.baseline_subject is not None:
+                    write_csv(tmp / "assist.csv", *self.assist_table())
+                if self.muscles is not None:
+                    from .muscles.records import muscle_table
+                    write_csv(tmp / "muscles.csv", *muscle_table(self.muscles, self.time))
+                (tmp / "summary.json").write_text(json.dumps(summary_json(self.summary), indent=2) + "\n")
+                if "parameters" in self.summary:
+                    (tmp / "scenario.toml").write_text(scenario_toml(self.summary))
         except OSError as exc:
             raise OutputError(f"--out {directory}: writing failed ({exc.strerror or exc})") from None
-        finally:
-            if tmp.exists():
-                shutil.rmtree(tmp, ignore_errors=True)
         return directory
 
 
-class OutputError(ParameterError):
-    """An output path that cannot be written; the message names the option and the path."""
-
-
 def check_output_dir(directory: str | Path, force: bool = False, option: str = "--out") -> Path:
-    """``directory`` as a Path if a run may write there (checked before the run)."""
+    """``directory`` as a Path if a run may write there (checked before the run): it must not
+    exist or be empty, or, with ``force``, be an earlier sts-pin output folder."""
     d = Path(directory).expanduser().absolute()
     if d.exists() or d.is_symlink():
         if not d.is_dir():
@@ -140,35 +150,11 @@ def check_output_dir(directory: str | Path, force: bool = False, option: str = "
             if not (d / "summary.json").is_file():
                 raise OutputError(f"{option} {directory}: not an sts-pin output folder (no "
                                   f"summary.json); refusing to replace it, even with --force")
-    parent = d.parent
-    while not parent.exists():
-        parent = parent.parent
-    if not parent.is_dir():
-        raise OutputError(f"{option} {directory}: {parent} is a file, not a folder")
     try:
-        probe = tempfile.mkdtemp(prefix=".sts-pin-probe.", dir=parent)
-        os.rmdir(probe)
-    except OSError as exc:
-        raise OutputError(f"{option} {directory}: cannot write in {parent} ({exc.strerror})") from None
+        check_parent(d)
+    except OutputError as exc:
+        raise OutputError(f"{option} {exc}") from None
     return d
-
-
-def replace_dir(tmp: Path, directory: Path) -> None:
-    """Move the finished folder ``tmp`` to ``directory``, replacing what is there as a whole.
-
-    ``tempfile.mkdtemp`` makes 0700 folders; the result gets the mode the umask gives.
-    """
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp, 0o777 & ~umask)
-    old = None
-    if directory.exists():
-        old = Path(tempfile.mkdtemp(prefix=f".{directory.name}.old.", dir=directory.parent))
-        os.rmdir(old)
-        os.replace(directory, old)
-    os.replace(tmp, directory)
-    if old is not None:
-        shutil.rmtree(old, ignore_errors=True)
 
 
 def scenario_toml(summary: dict) -> str:

@@ -7,9 +7,11 @@ scalar search for a peak, bisection for a crossing), so they do not depend on th
 from __future__ import annotations
 
 import numpy as np
+from scipy.integrate import trapezoid
 from scipy.optimize import minimize_scalar
 
 from .muscles.records import muscle_summary
+from .balance import centre_of_pressure as balance, foot_bounds
 from .params import JOINTS, SimulationConfig
 
 THESIS_TRACKING_DEG = {"ankle": 1.0, "knee": 3.0, "hip": 4.0}
@@ -113,17 +115,23 @@ def peak_torques(an: Analysis, key: str, subject_mass: float) -> dict:
     return out
 
 
-def sit_to_stand_events(an: Analysis, seat_enabled: bool) -> dict:
-    """Movement onset, seat-off, end of rise, peak COM velocities and peak trunk flexion.
+def sit_to_stand_events(an: Analysis, seat_enabled: bool, motion: str = "sit-to-stand") -> dict:
+    """Movement onset, seat-off and end of rise (stand-to-sit: seat contact and end of descent),
+    peak COM velocities and peak trunk flexion.
 
     - onset: first time the COM-A speed exceeds 5 % of its peak (None if it never moves,
       peak speed under 0.02 m/s);
     - seat-off: first time after onset with no seat force (None without a seat or contact);
     - end of rise: first time after the peak vertical COM-A velocity that it falls below 5 % of
       that peak (None without a rise);
+    - stand-to-sit: seat contact, the first time after onset with a seat force; end of descent,
+      the first time after the peak downward COM-A velocity that it falls below 5 % of that peak;
     - trunk flexion: HAT inclination from vertical, θ_ankle + θ_knee + θ_hip − 90°, positive
       forward (the person faces −x).
     """
+    if motion == "stand-to-sit":
+        return _stand_to_sit_events(an, seat_enabled)
+
     def speed(o):
         return np.hypot(o["com_a_vel"][:, 0], o["com_a_vel"][:, 1])
 
@@ -150,40 +158,80 @@ def sit_to_stand_events(an: Analysis, seat_enabled: bool) -> dict:
     }
 
 
-def centre_of_pressure(an: Analysis, toe: float, heel: float) -> dict:
-    """Where the centre of pressure leaves the foot [toe, heel] (x, m) while it is loaded."""
-    loaded = an.out["loaded"]
-    return {
-        "foot_toe_x_m": toe, "foot_heel_x_m": heel,
-        "behind_heel_intervals": an.intervals(lambda o: o["loaded"] & (o["cop_x"] > heel)),
-        "ahead_of_toe_intervals": an.intervals(lambda o: o["loaded"] & (o["cop_x"] < toe)),
-        "unloaded_intervals": an.intervals(lambda o: ~o["loaded"]),
-        "max_cop_x_m": an.peak(lambda o: o["cop_x"])[0] if loaded.any() else None,
-        "min_cop_x_m": an.peak(lambda o: o["cop_x"], False)[0] if loaded.any() else None,
-        "note": "the thesis's foot is welded to the ground; a real foot would tip whenever the "
-                "centre of pressure leaves [toe, heel]",
-    }
+def _stand_to_sit_events(an: Analysis, seat_enabled: bool) -> dict:
+    def speed(o):
+        return np.hypot(o["com_a_vel"][:, 0], o["com_a_vel"][:, 1])
+
+    peak_speed, _ = an.peak(speed)
+    onset = an.first(lambda o: speed(o) > 0.05 * peak_speed) if peak_speed >= MOVING_SPEED else None
+    contact = None
+    if seat_enabled and onset is not None:
+        contact = an.first(lambda o: o["seat_force"] > 0.0, after=onset)
+    down, t_down = an.peak(lambda o: -o["com_a_vel"][:, 1])
+    end = an.first(lambda o: -o["com_a_vel"][:, 1] < 0.05 * down, after=t_down) if down >= MOVING_SPEED else None
+    back, t_back = an.peak(lambda o: o["com_a_vel"][:, 0])
+    trunk, t_trunk = an.peak(_trunk)
+    return {"onset": onset, "seat_contact": contact, "end_of_descent": end,
+            "peak_com_speed_m_s": peak_speed,
+            "peak_backward_com_velocity": {"value_m_s": back, "time": t_back},
+            "peak_downward_com_velocity": {"value_m_s": down, "time": t_down},
+            "peak_trunk_flexion": {"value_deg": trunk, "time": t_trunk}}
+
+
+def subject_torque(an: Analysis) -> dict:
+    """Per joint, the subject's own torque (PID, or muscles): peak |τ| (N m), impulse ∫|τ| dt
+    (N m s) and positive work ∫ max(τ ω, 0) dt (J), on the solver's steps."""
+    t = an.t
+    tau, omega = an.out["tau_subject"], an.out["rates_a"]
+    out = {}
+    for i, j in enumerate(JOINTS):
+        peak = an.peak(lambda o, i=i: np.abs(o["tau_subject"][:, i]))
+        out[j] = {"peak_N_m": peak[0], "peak_time": peak[1],
+                  "impulse_N_m_s": float(trapezoid(np.abs(tau[:, i]), t)),
+                  "positive_work_J": float(trapezoid(np.maximum(tau[:, i] * omega[:, i], 0.0), t))}
+    return out
+
+
+def assist_summary(with_device: dict, without_device: dict, params) -> dict:
+    """The device's effect on the subject's own torque: with it, without it, and the change."""
+    a, b = with_device["subject_torque"], without_device["subject_torque"]
+    change = {j: {k: (100.0 * (a[j][k] - b[j][k]) / b[j][k] if b[j][k] else None)
+                  for k in ("peak_N_m", "impulse_N_m_s", "positive_work_J")} for j in JOINTS}
+    return {"kind": params.kind, "device_peak_N_m": with_device["device_peak_N_m"],
+            "subject_with_device": a, "subject_without_device": b, "change_percent": change,
+            "note": "subject = the PID's (or the muscles') own torque; the device acts in "
+                    "parallel, so the net joint torque is subject + device (eq 29-31)"}
 
 
 def outcome(summary: dict, an: Analysis, config: SimulationConfig, movement_end: float) -> dict:
-    """Did the body stand up? With the reasons when not."""
+    """Did the body stand up (stand-to-sit: sit down)? With the reasons when not."""
     ev = summary["events"]
+    sitting_down = config.motion == "stand-to-sit"
     reasons = []
     if ev["onset"] is None:
         reasons.append(f"the body never moved (peak COM speed {ev['peak_com_speed_m_s']:.3g} m/s)")
-    if config.model_a.seat.enabled and ev["seat_off"] is None:
-        reasons.append("the body never left the seat")
-    if ev["end_of_rise"] is None:
-        reasons.append("no rise of the centre of mass was completed")
     if movement_end > config.solver.t_end:
         reasons.append(f"the run ends at solver.t_end = {config.solver.t_end:g} s, before COMB "
                        f"reaches its end at {movement_end:.3g} s")
     final = np.degrees(an.out["angles_a"][-1])
     trunk = float(_trunk({"angles_a": an.out["angles_a"][-1:]})[0])
-    upright = abs(final[0] - 90.0) <= 15.0 and final[1] >= -15.0 and abs(trunk) <= 20.0
-    if not upright:
-        reasons.append("the final posture is not upright (ankle %.1f, knee %.1f, hip %.1f deg; "
-                       "trunk %.1f deg from vertical)" % (*final, trunk))
+    if sitting_down:
+        if config.model_a.seat.enabled and ev["seat_contact"] is None:
+            reasons.append("the body never reached the seat")
+        if config.model_a.seat.enabled and an.out["seat_force"][-1] <= 0.0:
+            reasons.append("the body does not rest on the seat at the end")
+        if ev["end_of_descent"] is None:
+            reasons.append("no descent of the centre of mass was completed")
+        upright = False
+    else:
+        if config.model_a.seat.enabled and ev["seat_off"] is None:
+            reasons.append("the body never left the seat")
+        if ev["end_of_rise"] is None:
+            reasons.append("no rise of the centre of mass was completed")
+        upright = abs(final[0] - 90.0) <= 15.0 and final[1] >= -15.0 and abs(trunk) <= 20.0
+        if not upright:
+            reasons.append("the final posture is not upright (ankle %.1f, knee %.1f, hip %.1f deg; "
+                           "trunk %.1f deg from vertical)" % (*final, trunk))
     end_speed = float(np.hypot(*an.out["com_a_vel"][-1]))
     if end_speed > 0.05:
         reasons.append(f"the body is still moving at the end (COM speed {end_speed:.2f} m/s)")
@@ -194,10 +242,15 @@ def outcome(summary: dict, an: Analysis, config: SimulationConfig, movement_end:
     com_err = summary["max_com_tracking_error_m"]
     if com_err > 0.02:
         reasons.append(f"COM-A strays {com_err * 1e3:.0f} mm from COMB (more than 20 mm)")
+    common = {"completed": not reasons, "static_end": end_speed <= 0.05,
+              "tracking_within_thesis": not over, "com_tracking_within_20_mm": com_err <= 0.02,
+              "reasons": reasons}
+    if sitting_down:
+        return {"sat_down": not reasons, "seat_contact": ev["seat_contact"],
+                "end_of_descent": ev["end_of_descent"],
+                "final_seat_force_N": float(an.out["seat_force"][-1]), **common}
     return {"stood_up": not reasons, "seat_off": ev["seat_off"], "end_of_rise": ev["end_of_rise"],
-            "upright_end": bool(upright), "static_end": end_speed <= 0.05,
-            "tracking_within_thesis": not over, "com_tracking_within_20_mm": com_err <= 0.02,
-            "reasons": reasons}
+            "upright_end": bool(upright), **common}
 
 
 def build_summary(r, init, stats, config: SimulationConfig, observer, sol) -> dict:
@@ -206,8 +259,8 @@ def build_summary(r, init, stats, config: SimulationConfig, observer, sol) -> di
     mass = config.body.subject_mass
     deg = np.degrees
     lo_v, hi_v = init.family
-    toe = 0.0
-    heel = float(system.model_a.body.ankle_position[0] + config.foot.heel_behind_ankle)
+    ankle_x = float(system.model_a.body.ankle_position[0])
+    toe, heel = foot_bounds(config.foot, ankle_x)
     track = {j: deg(an.peak(lambda o, i=i: np.abs(o["angles_v"][:, i] - o["angles_a"][:, i]))[0])
              for i, j in enumerate(JOINTS)}
     com_err, _ = an.peak(lambda o: np.hypot(*(o["com_a"] - o["comb"]).T))
@@ -225,11 +278,13 @@ def build_summary(r, init, stats, config: SimulationConfig, observer, sol) -> di
                       "knee 0, hip 0 deg; positive torque = ankle dorsiflexion, knee extension, hip flexion",
         "peak_net_torque": peak_torques(an, "tau_net", mass),
         "peak_pid_torque": peak_torques(an, "tau_pid", mass),
+        "subject_torque": subject_torque(an),
         "max_tracking_error_deg": track,
         "max_com_tracking_error_m": com_err,
         "max_cushion_fraction": cushion,
-        "events": sit_to_stand_events(an, config.model_a.seat.enabled),
-        "centre_of_pressure": centre_of_pressure(an, toe, heel),
+        "motion": config.motion,
+        "events": sit_to_stand_events(an, config.model_a.seat.enabled, config.motion),
+        "centre_of_pressure": balance(an, config.foot, ankle_x),
         "initial": {
             "posture_deg": dict(zip(JOINTS, deg(init.q).tolist())),
             "ik_residual_m": init.ik_residual,
@@ -241,12 +296,15 @@ def build_summary(r, init, stats, config: SimulationConfig, observer, sol) -> di
                                    "highest_ankle": dict(zip(JOINTS, deg(hi_v).tolist()))}},
         "final_posture_deg": dict(zip(JOINTS, deg(r.angles_a[-1]).tolist())),
         "seat": {"enabled": config.model_a.seat.enabled, "height_m": init.seat_height,
-                 "x_m": init.hip_x},
+                 "x_m": init.hip_x, "seat_off_planned_s": init.seat_off_planned},
         "foot": {"toe_x_m": toe, "ankle_x_m": float(system.model_a.body.ankle_position[0]),
                  "heel_x_m": heel},
         "muscles": muscle_summary(r.muscles, r.time),
         "solver": stats,
     }
+    if system.has("assist"):
+        summary["device_peak_N_m"] = {j: an.peak(lambda o, i=i: np.abs(o["tau_assist"][:, i]))[0]
+                                      for i, j in enumerate(JOINTS)}
     summary["outcome"] = outcome(summary, an, config, float(system.trajectory.t_end))
     summary["parameters"] = config.to_dict()
     if config.trajectory_csv is not None:  # replayable from any folder, and only with this file

@@ -40,7 +40,7 @@ CASES = [
     (["--set", "model_v.com_stiffness=10"], ["model_v.com_stiffness = 10 N/m", "sag"]),
     (["--set", "trajectory.start=(0.9,0.6)"], ["trajectory.start", "COMB(t0) = (0.9000, 0.6000) m"]),
     (["--set", "body.shank.length=2.5"], ["no seated posture", "body.*"]),
-    (["--ankle-deg", "78"], ["initial.ankle_deg must be in [83.94, 90.00] deg"]),
+    (["--ankle-deg", "78"], ["initial.ankle_deg must be in [84.07, 90.00] deg"]),
     (["--set", "trajectory.end=(0.6,1.3)"], ["trajectory.end = (0.6000, 1.3000) m", "432.5 mm away"]),
     (["--set", "body.gravity=-1"], ["body.gravity", "(0, 30] m/s²"]),
     (["--set", "model_a.seat.stiffness=0"], ["model_a.seat.stiffness", "(0, 1e+08] N/m"]),
@@ -96,7 +96,7 @@ def test_out_paths(tmp_path, capsys, existing):
     a_file = tmp_path / "a_file"
     a_file.write_text("x")
     for out, words in ((a_file, ["exists and is not a folder"]),
-                       (a_file / "under", ["is a file, not a folder"]),
+                       (a_file / "under", ["which is a file"]),
                        (Path("/proc/sts_pin_unwritable/out"), ["cannot write in /proc"]),
                        (existing, ["not empty", "--force"])):
         start = time.perf_counter()

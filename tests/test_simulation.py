@@ -77,7 +77,10 @@ def test_inverse_dynamics_reproduces_the_net_torques(run):
     t = run.time
     acc = np.gradient(run.rates_a, t, axis=0)
     worst = 0.0
+    seat_off = run.summary["events"]["seat_off"]
     for k in range(5, len(t) - 5, 7):
+        if seat_off is not None and abs(t[k] - seat_off) < 0.06:
+            continue  # the contact lets go within ~30 ms: 10 ms differences do not resolve it
         q, v = run.angles_a[k], run.rates_a[k]
         tau = run.tau_net[k].copy()
         if run.seat_force[k]:
@@ -110,7 +113,7 @@ def test_summary_reports_what_the_issue_asks(default_run):
     assert s["parameters"]["model_v"]["com_stiffness"] == 1e6
     assert s["initial"]["ik_residual_m"] < 1e-9
     lo = s["initial"]["posture_family_deg"]["lowest_ankle"]
-    assert lo["ankle"] == pytest.approx(83.9, abs=0.2) and lo["hip"] == pytest.approx(117.0, abs=1e-3)
+    assert lo["ankle"] == pytest.approx(84.07, abs=0.02) and lo["hip"] == pytest.approx(117.0, abs=1e-3)
 
 
 def test_power_is_torque_times_rate(default_run):
