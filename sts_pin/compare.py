@@ -11,8 +11,6 @@ from __future__ import annotations
 
 import csv
 import dataclasses
-import shutil
-import tempfile
 import time as _time
 from pathlib import Path
 
@@ -198,10 +196,13 @@ def write_outputs(runs: list[dict], directory: Path) -> None:
 
 
 def check_compare_dir(directory: str, force: bool) -> Path:
-    """The output folder of ``sts-pin compare``: new or empty, or (``--force``) an earlier one."""
-    from .results import OutputError, check_output_dir
+    """The output folder of ``sts-pin compare``: new or empty, or (``--force``) an earlier one,
+    replaced as a whole."""
+    from .outputs import OutputError, check_parent
 
     d = Path(directory).expanduser().absolute()
+    if d.exists() and not d.is_dir():
+        raise OutputError(f"--out {directory}: exists and is not a folder")
     if d.is_dir() and any(d.iterdir()):
         if not force:
             raise OutputError(f"--out {directory}: the folder exists and is not empty; use --force "
@@ -209,12 +210,12 @@ def check_compare_dir(directory: str, force: bool) -> Path:
         if not (d / "table7.md").is_file():
             raise OutputError(f"--out {directory}: not an sts-pin compare folder (no table7.md); "
                               f"refusing to replace it, even with --force")
-        return d
-    return check_output_dir(d)
+    check_parent(d)
+    return d
 
 
 def _compare(args) -> int:
-    from .results import replace_dir
+    from .outputs import replaced_dir
 
     feasible = Path(args.feasible) if args.feasible else default_feasible()
     if args.feasible and not feasible.is_file():
@@ -225,13 +226,8 @@ def _compare(args) -> int:
             raise ParameterError(f"--muscles: unknown muscle model {m!r}; allowed: {', '.join(MUSCLE_MODELS)}")
     out = check_compare_dir(args.out, args.force)
     runs = run_all(feasible, models)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
-    try:
+    with replaced_dir(out) as tmp:
         write_outputs(runs, tmp)
-        replace_dir(tmp, out)
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
     print(f"wrote {args.out}/table7.md, table7.csv, figures/torque_profiles.png")
     return 0
 
