@@ -92,7 +92,7 @@ def _before_failure(config: SimulationConfig, t_fail: float):
     t_end = round(max(config.solver.dt, t_fail - 0.1), 2)
     try:
         return simulate(config.replace(solver=dataclasses.replace(config.solver, t_end=t_end)))
-    except SimulationError:
+    except (SimulationError, ParameterError):   # e.g. a failure before the movement starts
         return None
 
 

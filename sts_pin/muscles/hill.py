@@ -188,14 +188,20 @@ class HillMuscles:
         short = np.array([self.record(x, u[_Q], u[_V], u[_DEMAND])["shortfall"]
                           for x, u in zip(own, signals)])
         over = np.abs(short) > SHORTFALL_TOLERANCE
+        lo, hi = self.geometry.range[:, 0], self.geometry.range[:, 1]
+        outside = [f"{JOINTS[j]} {np.degrees(q):.1f} deg outside [{np.degrees(lo[j]):g}, "
+                   f"{np.degrees(hi[j]):g}]" for j, q in enumerate(signals[0][_Q])
+                   if not lo[j] <= q <= hi[j]] if signals else []
+        where = (f"; the start lies outside the joint ranges the muscle lengths were fitted over "
+                 f"({', '.join(outside)})") if outside else ""
         if not over.any():
-            return ""
+            return where[2:]
         k = int(np.argmax(over.any(axis=1)))
         j = int(np.argmax(np.abs(short[k])))
         later = min(int(np.searchsorted(times, times[k] + 0.1)), len(times) - 1)
         return (f"the muscles fell short of the PID's {JOINTS[j]} demand from t = {times[k]:.2f} s "
                 f"({short[later, j]:+.0f} N m short at {times[later]:.2f} s; positive = more "
-                f"dorsiflexion/extension/flexion asked for than they give)")
+                f"dorsiflexion/extension/flexion asked for than they give){where}")
 
     def record(self, a, q, v, demand) -> dict[str, np.ndarray]:
         """Per-muscle signals of one sample (SI units) and the torque shortfall (N m)."""

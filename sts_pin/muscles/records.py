@@ -29,6 +29,10 @@ def record_muscles(system, time: np.ndarray, states: np.ndarray, tau_pid: np.nda
     out = {key: np.array([r[key] for r in rows]) for key in rows[0]}
     out["model"] = mus.model
     out["names"] = tuple(mus.names)
+    geometry = getattr(mus, "geometry", None)
+    if geometry is not None:          # the joint ranges the lengths were fitted over
+        lo, hi = geometry.range[:, 0], geometry.range[:, 1]
+        out["outside_fit"] = (q < lo) | (q > hi)
     return out
 
 
@@ -72,6 +76,13 @@ def muscle_summary(rec: dict | None, time: np.ndarray) -> dict | None:
         out["per_muscle"][name] = entry
     if rec["model"] == "hill":
         out["shortfall"] = shortfalls(rec["shortfall"], time)
+    if "outside_fit" in rec:
+        out["outside_geometry_fit"] = {
+            joint: intervals(time, rec["outside_fit"][:, j]) for j, joint in enumerate(JOINTS)}
+        out["outside_geometry_fit"]["note"] = (
+            "times when a joint angle lies outside the range the musculotendon lengths were "
+            "fitted over (sts_pin/data; OpenSim's own coordinate range ends at hip 120 deg): "
+            "lengths and moment arms there are polynomial extrapolations")
     return out
 
 
