@@ -81,8 +81,9 @@ def main() -> None:
         note = f"FAILED at {r['failed_at_s']:.2f} s (timed to the failure)" if r["failed"] else ""
         print(f"{r['model']:15s} {r['states']:6d} {r['median_solve_s']:8.3f} {r['ratio_to_none']:7.2f} "
               f"{r['nfev']:6d} {r['njev']:5d} {r['us_per_rhs']:7.1f} {r['us_per_jacobian']:7.1f}  {note}")
-    out = Path(__file__).with_name("muscles_results.json" if args.t_end is None else
-                                   f"muscles_results_{args.t_end:g}s.json")
+    name = "muscles_results" + (f"_{Path(args.config).stem}" if args.config else "") + \
+        (f"_{args.t_end:g}s" if args.t_end is not None else "")
+    out = Path(__file__).with_name(name + ".json")
     out.write_text(json.dumps({"repeats": args.repeats, "config": args.config,
                                "machine": platform.platform(), "rows": rows}, indent=2) + "\n")
 
