@@ -564,3 +564,27 @@ def test_compare_cli_end_to_end(tmp_path, capsys):
         assert "[2/2] feasible muscles=none" in printed
     assert {p.name for p in out.iterdir()} >= {"table7.md", "table7.csv", "figures"}
     assert main(["compare", "--out", str(out), "--muscles", "none", "--force"]) == 0
+
+
+def test_biarticular_muscles_give_torque_at_both_joints():
+    mus = HillMuscles(dataclasses.replace(HillMuscleParameters(), passive_force_scale=0.0, fiber_damping=0.0))
+    q, v = np.radians([90.0, -40.0, 40.0]), np.zeros(3)
+    m = mus.mechanics(q, v)
+    for name, joints in (("rect_fem", (1, 2)), ("semimem", (1, 2)), ("med_gas", (0, 1)), ("soleus", (0,))):
+        a = np.zeros(9)
+        a[MUSCLES.index(name)] = 1.0
+        tau = m["R"].T @ mus.forces(a, m)
+        for j in range(3):
+            if j in joints:
+                assert abs(tau[j]) > 1.0, (name, j)
+            else:
+                assert tau[j] == 0.0, (name, j)
+    # rect_fem extends the knee and flexes the hip; semimem flexes the knee and extends the hip
+    a = np.zeros(9)
+    a[MUSCLES.index("rect_fem")] = 1.0
+    tau = m["R"].T @ mus.forces(a, m)
+    assert tau[1] > 0 and tau[2] > 0
+    a = np.zeros(9)
+    a[MUSCLES.index("semimem")] = 1.0
+    tau = m["R"].T @ mus.forces(a, m)
+    assert tau[1] < 0 and tau[2] < 0
