@@ -7,7 +7,8 @@ over bounded decision variables (:func:`variables`): the COMB shape (axis window
 monotone knots per axis, :class:`~sts_pin.trajectory.KnotTrajectory`; thesis endpoints fixed), the
 planned seat-off (time, unloading duration, sag compensation), the CNS's own parameters (C_P,
 R_D, R3) and the seated ankle angle within its posture family; optionally the duration
-(``--free-duration``, [1.5, 3.3] s) and the seated COMB start x (``--free-start``: feet placed
+(``--free-duration``, [1.5, 3.5] s; the run is extended to end at least 0.3 s after
+the movement) and the seated COMB start x (``--free-start``: feet placed
 back, [0.25, start] m). Every variable is scaled to [0, 1] for the optimizer (log scale for
 gains).
 
@@ -47,6 +48,9 @@ from .params import JOINTS, ParameterError, SimulationConfig
 
 THESIS_TRACKING_DEG = np.array([1.0, 3.0, 4.0])  # §6.2
 FAILED = 1000.0
+SETTLE = 0.3
+"""Time after the movement the run lasts at least (for the static-end check), s; the default
+movement ends 0.39 s before t_end."""
 
 
 @dataclass(frozen=True)
@@ -96,7 +100,7 @@ def variables(base: SimulationConfig, free_duration: bool = False, free_start: b
                             log=True, doc=f"R3 {j}, N m s/rad"))
     out.append(Variable("initial.ankle_deg", lim.min_deg[0], lim.max_deg[0], doc="seated ankle, deg"))
     if free_duration:
-        out.append(Variable("trajectory.duration", 1.5, 3.3, doc="movement duration, s"))
+        out.append(Variable("trajectory.duration", 1.5, 3.5, doc="movement duration, s"))
     if free_start:
         out.append(Variable("trajectory.start[0]", 0.25, base.trajectory.start[0],
                             doc="seated COMB x (feet placed back), m"))
@@ -126,7 +130,11 @@ def decode(u: np.ndarray, base: SimulationConfig, spec: list[Variable]) -> Simul
                              learned_damping=tuple(v[f"model_v.learned_damping[{j}]"] for j in JOINTS),
                              seat_plan=plan)
     initial = dataclasses.replace(base.initial, ankle_deg=v["initial.ankle_deg"])
-    return base.replace(trajectory=tr, model_v=mv, initial=initial)
+    solver = base.solver
+    settle = tr.start_time + tr.duration + SETTLE
+    if settle > solver.t_end:  # a long free duration: leave time to come to rest
+        solver = dataclasses.replace(solver, t_end=round(settle, 6))
+    return base.replace(trajectory=tr, model_v=mv, initial=initial, solver=solver)
 
 
 def encode(base: SimulationConfig, spec: list[Variable]) -> np.ndarray:
@@ -176,7 +184,7 @@ def score(result, config: SimulationConfig, objective: str = "effort") -> dict:
     track = np.degrees(np.abs(result.angles_v - result.angles_a)).max(axis=0)
     final = np.degrees(result.angles_a[-1])
     end_speed = float(np.hypot(*result.com_a_vel[-1]))
-    seat_off = result.summary["events"]["seat_off"]
+    seat_off = grid_seat_off(t, result.seat_force, result.com_a_vel)
     tr = config.trajectory
     frac = None if seat_off is None else (seat_off - tr.start_time) / tr.duration
     p = {
@@ -200,16 +208,35 @@ def score(result, config: SimulationConfig, objective: str = "effort") -> dict:
             "seat_off_fraction": frac, "feasible": penalty == 0.0, "failed": None}
 
 
+def grid_seat_off(time, seat_force, com_a_vel) -> float | None:
+    """First output sample after movement onset (COM-A speed above 5 % of its peak) with no seat
+    force; None if the body never leaves the seat (or had none). The summary refines the same
+    event on the solver's dense output."""
+    if seat_force[0] <= 0.0:
+        return None
+    speed = np.hypot(com_a_vel[:, 0], com_a_vel[:, 1])
+    onset = int(np.argmax(speed > 0.05 * speed.max())) if speed.max() > 0 else 0
+    off = np.flatnonzero((seat_force <= 0.0) & (np.arange(time.size) >= onset))
+    return float(time[off[0]]) if off.size else None
+
+
 def evaluate(config: SimulationConfig, objective: str = "effort") -> dict:
-    """One whole run scored; failures score :data:`FAILED` plus how early they fail."""
+    """One whole run scored; failures score :data:`FAILED` plus how early they fail.
+
+    The run's outputs come on the output grid only (:class:`~sts_pin.observe.Observer`), without
+    the summary's dense-output peak and event search, which the score does not need.
+    """
+    from types import SimpleNamespace
+
     from .build import build
-    from .results import label
+    from .observe import Observer
     from .solve import SimulationError, solve
 
     try:
         system, init = build(config, checks=False)
-        sol, stats = solve(system, init.x, config)
-        return score(label(system, init, sol, stats, config), config, objective)
+        sol, _ = solve(system, init.x, config)
+        out = Observer(system).series(sol.t, sol.y)
+        return score(SimpleNamespace(**out), config, objective)
     except (ParameterError, SimulationError) as exc:
         t_fail = getattr(exc, "time", 0.0)
         objective = FAILED + FAILED * (1.0 - t_fail / config.solver.t_end)
@@ -370,14 +397,15 @@ def _plot_convergence(path: Path, history: list[dict]) -> None:
     plt.close(fig)
 
 
-def _plot_before_after(path: Path, before, tuned, base, best, note) -> None:
+def _plot_before_after(path: Path, before, tuned, base, best, note,
+                       before_label: str = "before (start config)", after_label: str = "tuned") -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from .balance import foot_bounds
 
     fig, axes = plt.subplots(4, 1, figsize=(8, 10), sharex=True)
-    runs = [(before, base, "before (start config)", "tab:gray"), (tuned, best, "tuned", "tab:blue")]
+    runs = [(before, base, before_label, "tab:gray"), (tuned, best, after_label, "tab:blue")]
     for run, config, name, color in runs:
         if run is None:
             continue
@@ -441,7 +469,7 @@ def register(subparsers) -> None:
     p.add_argument("--popsize", type=int, default=None, help="CMA-ES population (default 4 + 3 ln n)")
     p.add_argument("--objective", choices=OBJECTIVES, default="effort",
                    help="effort + penalties (default), or the worst CoP excess + the other penalties")
-    p.add_argument("--free-duration", action="store_true", help="learn the duration in [1.5, 3.3] s")
+    p.add_argument("--free-duration", action="store_true", help="learn the duration in [1.5, 3.5] s")
     p.add_argument("--free-start", action="store_true",
                    help="learn the seated COMB x in [0.25, start] m (feet placed back)")
     p.add_argument("--config", metavar="JSON", help="start from these parameters (JSON or summary.json)")
