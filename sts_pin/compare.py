@@ -1,7 +1,7 @@
 """``sts-pin compare --out DIR``: the muscles-on/off comparison against thesis Table 7 (§6.3).
 
-Runs the default sit-to-stand, and the feasible motion (``examples/feasible.json``) where it
-exists, each with ``--muscles none``, ``alternate-hill`` and ``hill``, and writes
+Runs the default sit-to-stand, and the feasible motion (``examples/feasible.json`` or
+``.toml``) where it exists, each with ``--muscles none``, ``alternate-hill`` and ``hill``, and writes
 ``table7.csv``, ``table7.md`` and ``figures/torque_profiles.png`` (and ``.svg``). Every column is
 the net joint torque of model-A (eq 29-31). For one motion the net torque is fixed by inverse
 dynamics whatever drives the joints, so columns can only differ through the motion: the table
@@ -11,9 +11,6 @@ from __future__ import annotations
 
 import csv
 import dataclasses
-import os
-import shutil
-import tempfile
 import time as _time
 from pathlib import Path
 
@@ -31,13 +28,17 @@ TABLE7 = (
     ("hip", "extension", -1, -91.0, 2.5, "-91 N m at 2.5 s"),
 )
 """Thesis Table 7 ("torque profiles obtained"), positive = dorsiflexion/extension/flexion."""
+PEAK_FLOOR = 0.05
+"""A torque peak smaller than this (N m) in a row's direction counts as none."""
 
 
 def default_feasible() -> Path | None:
+    """``examples/feasible.json`` (or ``.toml``) beside the working folder or the package."""
     for base in (Path.cwd(), Path(__file__).resolve().parents[1]):
-        path = base / "examples" / "feasible.json"
-        if path.is_file():
-            return path
+        for name in ("feasible.json", "feasible.toml"):
+            path = base / "examples" / name
+            if path.is_file():
+                return path
     return None
 
 
@@ -91,7 +92,7 @@ def _before_failure(config: SimulationConfig, t_fail: float):
     t_end = round(max(config.solver.dt, t_fail - 0.1), 2)
     try:
         return simulate(config.replace(solver=dataclasses.replace(config.solver, t_end=t_end)))
-    except SimulationError:
+    except (SimulationError, ParameterError):   # e.g. a failure before the movement starts
         return None
 
 
@@ -125,11 +126,11 @@ def table_rows(runs: list[dict]):
                 if before is not None:
                     value, t = peak(before.time, before.tau_net[:, j], sign)
                     text += (f" (until {before.time[-1]:.2f} s: {value:.1f} N m at {t:.2f} s)"
-                             if sign * value > 0 else f" (until {before.time[-1]:.2f} s: none)")
+                             if sign * value > PEAK_FLOOR else f" (until {before.time[-1]:.2f} s: none)")
                 cells.append(text)
                 continue
             value, t = peak(r["result"].time, r["result"].tau_net[:, j], sign)
-            if sign * value > 0:
+            if sign * value > PEAK_FLOOR:
                 cells.append(f"{value:.1f} N m at {t:.2f} s")
             else:
                 cells.append(f"none (closest {value:.1f} N m at {t:.2f} s)")
@@ -194,29 +195,40 @@ def write_outputs(runs: list[dict], directory: Path) -> None:
     plot_torque_profiles(runs, directory / "figures")
 
 
+def check_compare_dir(directory: str, force: bool) -> Path:
+    """The output folder of ``sts-pin compare``: new or empty, or (``--force``) an earlier one,
+    replaced as a whole."""
+    from .outputs import OutputError, check_parent
+
+    d = Path(directory).expanduser().absolute()
+    if d.exists() and not d.is_dir():
+        raise OutputError(f"--out {directory}: exists and is not a folder")
+    if d.is_dir() and any(d.iterdir()):
+        if not force:
+            raise OutputError(f"--out {directory}: the folder exists and is not empty; use --force "
+                              f"to replace it")
+        if not (d / "table7.md").is_file():
+            raise OutputError(f"--out {directory}: not an sts-pin compare folder (no table7.md); "
+                              f"refusing to replace it, even with --force")
+    check_parent(d)
+    return d
+
+
 def _compare(args) -> int:
+    from .outputs import replaced_dir
+
     feasible = Path(args.feasible) if args.feasible else default_feasible()
     if args.feasible and not feasible.is_file():
         raise ParameterError(f"--feasible {args.feasible}: no such file")
-    out = Path(args.out)
     models = tuple(m.strip() for m in args.muscles.split(",")) if args.muscles else MUSCLE_MODELS
     for m in models:
         if m not in MUSCLE_MODELS:
             raise ParameterError(f"--muscles: unknown muscle model {m!r}; allowed: {', '.join(MUSCLE_MODELS)}")
+    out = check_compare_dir(args.out, args.force)
     runs = run_all(feasible, models)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
-    try:
+    with replaced_dir(out) as tmp:
         write_outputs(runs, tmp)
-        out.mkdir(exist_ok=True)
-        for f in tmp.iterdir():
-            target = out / f.name
-            if target.is_dir():
-                shutil.rmtree(target)
-            os.replace(f, target)
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
-    print(f"wrote {out}/table7.md, table7.csv, figures/torque_profiles.png")
+    print(f"wrote {args.out}/table7.md, table7.csv, figures/torque_profiles.png")
     return 0
 
 
@@ -227,6 +239,7 @@ def register(sub) -> None:
                    help="parameters of the feasible motion (default: examples/feasible.json if present)")
     p.add_argument("--muscles", default=None, metavar="LIST",
                    help="comma-separated muscle models (default: none,alternate-hill,hill)")
+    p.add_argument("--force", action="store_true", help="replace an earlier compare folder")
     p.set_defaults(func=_compare)
 
 

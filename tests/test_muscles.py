@@ -2,6 +2,7 @@
 runs with muscles, bad input."""
 import csv
 import dataclasses
+import re
 import json
 import math
 from pathlib import Path
@@ -291,9 +292,8 @@ def alternate_run():
 
 @pytest.fixture(scope="module")
 def hill_rise():
-    """The nine-muscle run of the default motion up to just before the ankle shortfall."""
+    """The nine-muscle run of the default motion up to just before the ankle shortfall (0.77 s)."""
     cfg = SimulationConfig(muscles="hill")
-    # the ankle shortfall begins at 0.77 s since the seat-off plan (issue 7) holds the seat longer
     return sts_pin.simulate(cfg.replace(solver=dataclasses.replace(cfg.solver, t_end=0.75)))
 
 
@@ -325,8 +325,9 @@ def test_hill_run_start_is_static_and_signals_stay_in_range(hill_rise):
 def test_default_motion_with_nine_muscles_fails_for_want_of_dorsiflexors():
     """Seat-off with the COM far behind the ankle asks more dorsiflexion than tib_ant gives
     (DESIGN.md §2): the run must fail with the cushion error, not pass silently."""
-    with pytest.raises(sts_pin.SimulationError, match="ankle cushion"):
+    with pytest.raises(sts_pin.SimulationError, match="ankle cushion") as err:
         sts_pin.simulate(SimulationConfig(muscles="hill"))
+    assert re.search(r"fell short of the PID's ankle demand from t = 0\.[6-9]\d s", str(err.value))
 
 
 @pytest.mark.parametrize("model", ["hill", "alternate-hill"])
@@ -520,3 +521,70 @@ def test_compliant_tendons_destabilise_table6_pid_at_the_start():
     assert np.linalg.eigvals(system.jacobian(0.0, init.x)).real.max() > 10.0
     system, init = sts_pin.build(SimulationConfig(muscles="hill"))
     assert np.linalg.eigvals(system.jacobian(0.0, init.x)).real.max() < 1e-6
+
+
+def test_compare_runs_the_feasible_motion_when_given(tmp_path, monkeypatch):
+    """A feasible-motion file adds a second motion: here a short default-like scenario."""
+    from sts_pin import compare
+    cfg = SimulationConfig()
+    scenario = tmp_path / "examples" / "feasible.json"
+    scenario.parent.mkdir()
+    data = cfg.to_dict()
+    data["solver"]["t_end"] = 0.6
+    scenario.write_text(json.dumps(data))
+    monkeypatch.chdir(tmp_path)
+    assert compare.default_feasible().resolve() == scenario.resolve()
+    names = [name for name, _ in compare.motions(compare.default_feasible())]
+    assert names == ["default", "feasible"]
+    lines = []
+    runs = compare.run_all(compare.default_feasible(), ("none",), progress=lines.append)
+    assert [r["motion"] for r in runs] == ["default", "feasible"] and len(lines) == 2
+    assert runs[1]["result"].time[-1] == pytest.approx(0.6)
+
+
+def test_compare_refuses_a_non_empty_folder(tmp_path, capsys):
+    from sts_pin.cli import main
+    out = tmp_path / "cmp"
+    out.mkdir()
+    (out / "notes.txt").write_text("mine")
+    assert main(["compare", "--out", str(out), "--muscles", "none"]) == 2
+    assert "exists and is not empty" in capsys.readouterr().err
+    assert main(["compare", "--out", str(out), "--muscles", "none", "--force"]) == 2
+    assert "not an sts-pin compare folder" in capsys.readouterr().err
+    assert (out / "notes.txt").read_text() == "mine"
+
+
+def test_compare_cli_end_to_end(tmp_path, capsys):
+    from sts_pin.cli import main
+    out = tmp_path / "cmp"
+    assert main(["compare", "--out", str(out), "--muscles", "none"]) == 0
+    printed = capsys.readouterr().out
+    assert "default  muscles=none" in printed
+    if (Path(__file__).parents[1] / "examples" / "feasible.json").is_file():
+        assert "[2/2] feasible muscles=none" in printed
+    assert {p.name for p in out.iterdir()} >= {"table7.md", "table7.csv", "figures"}
+    assert main(["compare", "--out", str(out), "--muscles", "none", "--force"]) == 0
+
+
+def test_biarticular_muscles_give_torque_at_both_joints():
+    mus = HillMuscles(dataclasses.replace(HillMuscleParameters(), passive_force_scale=0.0, fiber_damping=0.0))
+    q, v = np.radians([90.0, -40.0, 40.0]), np.zeros(3)
+    m = mus.mechanics(q, v)
+    for name, joints in (("rect_fem", (1, 2)), ("semimem", (1, 2)), ("med_gas", (0, 1)), ("soleus", (0,))):
+        a = np.zeros(9)
+        a[MUSCLES.index(name)] = 1.0
+        tau = m["R"].T @ mus.forces(a, m)
+        for j in range(3):
+            if j in joints:
+                assert abs(tau[j]) > 1.0, (name, j)
+            else:
+                assert tau[j] == 0.0, (name, j)
+    # rect_fem extends the knee and flexes the hip; semimem flexes the knee and extends the hip
+    a = np.zeros(9)
+    a[MUSCLES.index("rect_fem")] = 1.0
+    tau = m["R"].T @ mus.forces(a, m)
+    assert tau[1] > 0 and tau[2] > 0
+    a = np.zeros(9)
+    a[MUSCLES.index("semimem")] = 1.0
+    tau = m["R"].T @ mus.forces(a, m)
+    assert tau[1] < 0 and tau[2] < 0
