@@ -306,6 +306,13 @@ def build_summary(r, init, stats, config: SimulationConfig, observer, sol) -> di
         summary["device_peak_N_m"] = {j: an.peak(lambda o, i=i: np.abs(o["tau_assist"][:, i]))[0]
                                       for i, j in enumerate(JOINTS)}
     summary["outcome"] = outcome(summary, an, config, float(system.trajectory.t_end))
+    cop = summary["centre_of_pressure"]
+    summary["outcome"]["balance_feasible"] = cop["feasible"]
+    if not cop["feasible"]:  # the thesis's welded foot lets the body rise anyway; a real one would tip
+        summary["outcome"]["warnings"] = [
+            f"a real foot would tip: the centre of pressure leaves the foot (less its "
+            f"{cop['margin_m'] * 100:g} cm margin) by up to {cop['max_excess_m'] * 100:.1f} cm"
+            + ("; the ground pulls the foot down" if cop["ground_pulling_intervals"] else "")]
     summary["parameters"] = config.to_dict()
     if config.trajectory_csv is not None:  # replayable from any folder, and only with this file
         summary["parameters"]["trajectory_csv"] = system.trajectory.path

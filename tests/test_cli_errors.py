@@ -183,7 +183,7 @@ def test_ctrl_c_exits_130_and_leaves_nothing(tmp_path):
     proc = subprocess.Popen([sys.executable, "-m", "sts_pin.cli", "simulate", "--out", str(out),
                              "--method", "RK45", "--t-end", "60"], cwd=tmp_path,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(4.0)
+    time.sleep(8.0)  # past the imports, into the (long) solve
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130

@@ -68,7 +68,8 @@ _FIG_NO = {"ankle": 16, "knee": 17, "hip": 18}
 def _events(tables: Tables) -> dict[str, float]:
     events = _summary_get(tables.summary, "events", default={}) or {}
     out = {}
-    for key, label in (("onset", "onset"), ("seat_off", "seat-off"), ("end_of_rise", "end of rise")):
+    for key, label in (("onset", "onset"), ("seat_off", "seat-off"), ("end_of_rise", "end of rise"),
+                       ("seat_contact", "seat contact"), ("end_of_descent", "end of descent")):
         value = events.get(key) if isinstance(events, dict) else None
         if isinstance(value, (int, float)) and np.isfinite(value):
             out[label] = float(value)
@@ -76,7 +77,8 @@ def _events(tables: Tables) -> dict[str, float]:
 
 
 def _mark_events(ax, events: dict[str, float], label: bool = False) -> None:
-    styles = {"onset": ":", "seat-off": "--", "end of rise": "-."}
+    styles = {"onset": ":", "seat-off": "--", "end of rise": "-.", "seat contact": "--",
+              "end of descent": "-."}
     for name, t in events.items():
         ax.axvline(t, color="0.45", lw=0.8, ls=styles.get(name, ":"))
         if label:
@@ -207,7 +209,7 @@ def com_figure(tables: Tables) -> Figure:
     toe = _summary_get(tables.summary, "foot", "toe_x_m", default=0.0)
     heel = _summary_get(tables.summary, "foot", "heel_x_m", default=0.16)
     ankle = _summary_get(tables.summary, "foot", "ankle_x_m", default=0.11)
-    ax.axvspan(toe, heel, color="green", alpha=0.08, label="foot, toe (GTC) to heel")
+    ax.axvspan(toe, heel, color="green", alpha=0.08, label="foot, toe to heel (GTC at x = 0)")
     ax.axvline(ankle, color="green", lw=0.7, ls=":")
     ax.set_xlabel("x (m), posterior →")
     ax.set_ylabel("y (m), up")
@@ -262,7 +264,7 @@ def postures_figure(tables: Tables, n: int = 8, body=None) -> Figure:
     t = tables.time
     ev = _events(tables)
     t0 = ev.get("onset", float(t[0]))
-    t1 = ev.get("end of rise", float(t[-1]))
+    t1 = ev.get("end of rise", ev.get("end of descent", float(t[-1])))
     if not t1 > t0:
         t0, t1 = float(t[0]), float(t[-1])
     idx = np.abs(t[:, None] - np.linspace(t0, t1, n)[None, :]).argmin(axis=0)
@@ -299,9 +301,10 @@ def postures_figure(tables: Tables, n: int = 8, body=None) -> Figure:
     ax.plot([], [], "o", color=_C_A, mfc="none", ms=8, mew=1.6, label="COM-A")
     ax.plot([], [], "x", color=_C_B, ms=5, mew=1.4, label="COMB")
     ax.legend(fontsize=6.5, loc="upper left", bbox_to_anchor=(0.0, 0.93), frameon=False)
-    fig.suptitle("Intermediate postures of model-A during sit to stand (cf. thesis Figure 15)", fontsize=11)
+    motion = "stand to sit" if _summary_get(tables.summary, "motion") == "stand-to-sit" else "sit to stand"
+    fig.suptitle(f"Intermediate postures of model-A during {motion} (cf. thesis Figure 15)", fontsize=11)
     _caption(fig, "Stick figure: ankle–knee–hip–head of model-A (solid) and model-V (dashed) at "
-             f"{n} evenly spaced times from movement onset to end of rise; grey: foot (toe at GTC, "
+             f"{n} evenly spaced times from movement onset to the end of the rise (or descent); grey: foot (GTC, the ground point, at "
              "x = 0) and ground; brown: seat (its top at the seat height). " + _ORIENTATION, bottom=0.01)
     return fig
 
@@ -339,7 +342,7 @@ def forces_figure(tables: Tables) -> Figure:
     heel = _summary_get(summ, "foot", "heel_x_m", default=0.16)
     ankle = _summary_get(summ, "foot", "ankle_x_m", default=0.11)
     cop = np.asarray(c["cop_x"], dtype=float)
-    ax_p.axhspan(toe, heel, color="green", alpha=0.12, label="foot: toe (GTC) to heel")
+    ax_p.axhspan(toe, heel, color="green", alpha=0.12, label="foot: toe to heel (GTC at x = 0)")
     ax_p.axhline(ankle, color="green", lw=0.8, ls=":", label="ankle joint")
     inside = np.where((cop >= toe) & (cop <= heel), cop, np.nan)
     outside = np.where((cop < toe) | (cop > heel), cop, np.nan)
