@@ -68,20 +68,30 @@ def run_sensitivity(out: str | Path, base: SimulationConfig | None = None, param
     if runs[0]["status"] != "ok":
         raise ParameterError(f"the base run failed: {runs[0]['error']}")
     table: dict[str, dict[str, float]] = {}
+    notes: dict[str, str] = {}
     for k, label in enumerate(labels):
         plus, minus = runs[1 + 2 * k], runs[2 + 2 * k]
+        ok_p, ok_m = plus["status"] == "ok", minus["status"] == "ok"
+        if not (ok_p and ok_m):  # one side failed: a one-sided difference, said so
+            failed = minus if ok_p else plus
+            notes[label] = (f"p × (1 {'−' if ok_p else '+'} {step:g}) failed ({failed['error']}); "
+                            + ("one-sided difference" if ok_p or ok_m else "no estimate"))
         row = {}
         for metric in METRICS:
             y0, yp, ym = (column([r], metric)[0] for r in (runs[0], plus, minus))
-            ok = plus["status"] == minus["status"] == "ok" and abs(y0) > 1e-12
-            row[metric] = float((yp - ym) / (2 * step * y0)) if ok else float("nan")
+            if abs(y0) <= 1e-12 or not (ok_p or ok_m):
+                row[metric] = float("nan")
+            elif ok_p and ok_m:
+                row[metric] = float((yp - ym) / (2 * step * y0))
+            else:
+                row[metric] = float((yp - y0) / (step * y0)) if ok_p else float((y0 - ym) / (step * y0))
         table[label] = row
-    _write_tables(out, table, step)
+    _write_tables(out, table, step, notes)
     _tornado(out, table)
     return table
 
 
-def _write_tables(out: Path, table: dict, step: float) -> None:
+def _write_tables(out: Path, table: dict, step: float, notes: dict | None = None) -> None:
     metrics = list(METRICS)
     with open(out / "sensitivity.csv", "w", newline="") as f:
         w = csv.writer(f)
@@ -92,7 +102,10 @@ def _write_tables(out: Path, table: dict, step: float) -> None:
              "| parameter | " + " | ".join(METRICS[m] for m in metrics) + " |",
              "|---|" + "---|" * len(metrics)]
     for label, row in table.items():
-        lines.append(f"| `{label}` | " + " | ".join(f"{row[m]:+.3f}" for m in metrics) + " |")
+        mark = " (one-sided)" if notes and label in notes else ""
+        lines.append(f"| `{label}`{mark} | " + " | ".join(f"{row[m]:+.3f}" for m in metrics) + " |")
+    for label, note in (notes or {}).items():
+        lines += ["", f"- `{label}`: {note}"]
     (out / "sensitivity.md").write_text("\n".join(lines) + "\n")
 
 
