@@ -37,7 +37,8 @@ class Cushion:
 
     def deformation(self, theta: np.ndarray) -> np.ndarray:
         """Signed deformation θ_d beyond the limits (0 inside), rad."""
-        return theta - np.clip(theta, self.lower, self.upper)
+        # minimum/maximum rather than np.clip: the same numbers at half the cost on 3 elements
+        return theta - np.minimum(np.maximum(theta, self.lower), self.upper)
 
     def fraction(self, theta: np.ndarray) -> np.ndarray:
         """|θ_d| as a fraction of the maximum permissible deformation."""
@@ -58,10 +59,10 @@ class Cushion:
         """Cushion torque, N m (the right-hand side's path: no partials)."""
         d = self.deformation(theta)
         if not d.any():
-            return np.zeros_like(d)
+            return np.zeros(3)
         f, _ = self.shape(np.abs(d) / self.max_deformation)
         into = (d * omega >= 0.0) * self.damping  # R2 acts only while moving into the limit
-        return -self.stiffness * f * np.sign(d) - into * f * omega
+        return -(self.stiffness * np.sign(d) + into * omega) * f
 
     def torque_and_partials(self, theta: np.ndarray, omega: np.ndarray):
         """Cushion torque (N m) and its diagonal partials ∂τ/∂θ (N m/rad), ∂τ/∂ω (N m s/rad)."""
