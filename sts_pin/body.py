@@ -80,6 +80,7 @@ class Body:
         hip_model.inertias[hip_model.getJointId("hip")] = pin.Inertia(1.0, np.zeros(3), np.zeros((3, 3)))
         self._hip = _PointModel(hip_model, 1.0)
 
+        self._joint_ids = tuple(self.model.getJointId(j) for j in ("ankle", "knee", "hip"))
         self.lower = self.model.lowerPositionLimit.copy()
         self.upper = self.model.upperPositionLimit.copy()
 
@@ -146,11 +147,16 @@ class Body:
         pts.append((hat.act(np.array([self.params.link("hat").length, 0.0, 0.0])))[:2])
         return np.array(pts)
 
-    def ground_reaction(self, q, v, a, seat_force: float) -> tuple[np.ndarray, float]:
-        """Ground reaction on the foot (Fx, Fy) in N and its moment about GTC (z) in N m.
+    def reaction_forces(self, q, v, a, seat_force: float) -> tuple[np.ndarray, float]:
+        """Joint reaction forces, 4×2 in N (rows ankle, knee, hip, ground; world x, y), and the
+        ground reaction's moment about GTC (z), N m.
 
-        From the foot's balance: the static foot carries what the ankle transmits to the shank
-        (RNEA's joint force, gravity and the seat's push on the hip included) plus its weight.
+        Each row is the force that the link below exerts on the link above (the ground on the
+        foot, the foot on the shank, …): the constraint force of Pinocchio's RNEA (``data.f``, the
+        parent's force on the child, in the joint frame) moved to world axes. The seat pushes on
+        the HAT (with pelvis) at the hip joint centre, so while seated it relieves the hip, knee
+        and ankle alike. The ground row is from the static foot's balance: the ankle force plus
+        the foot's weight.
         """
         model, data = self.model, self.data
         fext = pin.StdVec_Force()
@@ -163,9 +169,20 @@ class Body:
             f = np.array([0.0, seat_force, 0.0])
             fext[hip] = data.oMi[hip].actInv(pin.Force(f, np.cross(p, f)))
         pin.rnea(model, data, q, v, a, fext)
-        ankle = model.getJointId("ankle")
-        f_world = data.oMi[ankle].act(data.f[ankle])
+        out = np.empty((4, 2))
+        for row, jid in enumerate(self._joint_ids):
+            out[row] = data.oMi[jid].act(data.f[jid]).linear[:2]
+        ankle = data.oMi[self._joint_ids[0]].act(data.f[self._joint_ids[0]])
         weight = self.foot_mass * self.params.gravity
-        force = f_world.linear[:2] + np.array([0.0, weight])
-        moment = f_world.angular[2] + weight * self.foot_com[0]
-        return force, float(moment)
+        out[3] = out[0] + np.array([0.0, weight])
+        moment = ankle.angular[2] + weight * self.foot_com[0]
+        return out, float(moment)
+
+    def ground_reaction(self, q, v, a, seat_force: float) -> tuple[np.ndarray, float]:
+        """Ground reaction on the foot (Fx, Fy) in N and its moment about GTC (z) in N m.
+
+        From the foot's balance: the static foot carries what the ankle transmits to the shank
+        (RNEA's joint force, gravity and the seat's push on the hip included) plus its weight.
+        """
+        forces, moment = self.reaction_forces(q, v, a, seat_force)
+        return forces[3].copy(), moment

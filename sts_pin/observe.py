@@ -30,6 +30,7 @@ class Observer:
         subject, device = system.subject_torque_signal, system.has("assist")
         comb, com_v, com_a, com_a_vel, grf = (np.empty((n, 2)) for _ in range(5))
         seat_force, moment = np.empty(n), np.empty(n)
+        joint_forces = np.empty((n, 8))
         for k in range(n):
             comb[k] = system.trajectory(float(t[k]))[:2]
             com_v[k] = mv.body.com(qv[k])
@@ -44,7 +45,8 @@ class Observer:
             tau_net[k] = ma.net_torque(qa[k], va[k], tau_drive)
             seat_force[k] = ma.seat_force(qa[k], va[k])[0]
             acc = ma.acceleration(qa[k], va[k], tau_drive)
-            grf[k], moment[k] = ma.body.ground_reaction(qa[k], va[k], acc, seat_force[k])
+            forces, moment[k] = ma.body.reaction_forces(qa[k], va[k], acc, seat_force[k])
+            joint_forces[k], grf[k] = forces.ravel(), forces[3]
         loaded = grf[:, 1] >= UNLOADED_FORCE
         cop_x = np.where(loaded, moment / np.where(loaded, grf[:, 1], 1.0), np.nan)
         return {"time": t, "angles_v": qv, "angles_a": qa, "rates_v": vv, "rates_a": va,
@@ -52,7 +54,7 @@ class Observer:
                 "tau_subject": tau_subject, "tau_assist": tau_assist,
                 "power_pid": tau_pid * va + 0.0, "power_net": tau_net * va + 0.0,
                 "comb": comb, "com_v": com_v, "com_a": com_a, "com_a_vel": com_a_vel,
-                "seat_force": seat_force, "grf": grf, "cop_x": cop_x, "loaded": loaded,
+                "seat_force": seat_force, "grf": grf, "joint_forces": joint_forces, "cop_x": cop_x, "loaded": loaded,
                 "cushion_v": mv.cushion.fraction(qv), "cushion_a": ma.cushion.fraction(qa)}
 
     def at(self, t: float, x: np.ndarray) -> dict[str, np.ndarray]:

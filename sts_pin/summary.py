@@ -115,6 +115,22 @@ def peak_torques(an: Analysis, key: str, subject_mass: float) -> dict:
     return out
 
 
+def peak_joint_reactions(an: Analysis, weight: float) -> dict:
+    """Per reaction point (ankle, knee, hip, ground) the peak magnitude of the force that the
+    link below exerts on the link above (N, in body weights of the modelled body, and its time),
+    and the peak vertical component."""
+    from .tables import REACTION_POINTS
+
+    out = {}
+    for k, point in enumerate(REACTION_POINTS):
+        mag, t_mag = an.peak(lambda o, k=k: np.hypot(o["joint_forces"][:, 2 * k], o["joint_forces"][:, 2 * k + 1]))
+        fy, t_fy = an.peak(lambda o, k=k: o["joint_forces"][:, 2 * k + 1])
+        out[point] = {"peak_N": mag, "peak_time": t_mag, "peak_body_weights": mag / weight,
+                      "peak_fy_N": fy, "peak_fy_time": t_fy}
+    out["body_weight_N"] = weight
+    return out
+
+
 def sit_to_stand_events(an: Analysis, seat_enabled: bool, motion: str = "sit-to-stand") -> dict:
     """Movement onset, seat-off and end of rise (stand-to-sit: seat contact and end of descent),
     peak COM velocities and peak trunk flexion.
@@ -279,6 +295,7 @@ def build_summary(r, init, stats, config: SimulationConfig, observer, sol) -> di
         "peak_net_torque": peak_torques(an, "tau_net", mass),
         "peak_pid_torque": peak_torques(an, "tau_pid", mass),
         "subject_torque": subject_torque(an),
+        "peak_joint_reaction": peak_joint_reactions(an, system.model_a.body.total_mass * config.body.gravity),
         "max_tracking_error_deg": track,
         "max_com_tracking_error_m": com_err,
         "max_cushion_fraction": cushion,

@@ -11,6 +11,10 @@ Column names and units are those of the CSV files (thesis convention, DESIGN.md 
 - ``com.csv``: ``time, comb_x, comb_y, com_v_x, com_v_y, com_a_x, com_a_y`` (m),
   ``com_a_vx, com_a_vy`` (m/s), ``seat_fy, grf_x, grf_y`` (N), ``cop_x`` (m; NaN while the foot
   is unloaded).
+- ``joint_forces.csv``: ``time``, ``ankle_fx, ankle_fy, knee_fx, knee_fy, hip_fx, hip_fy,
+  ground_fx, ground_fy`` (N): the force that the link below exerts on the link above (the ground
+  on the foot, the foot on the shank, the shank on the thigh, the thigh on the HAT), world axes
+  (x posterior, y up). Standing still, ``knee_fy`` is the weight of thigh and HAT.
 - ``summary.json``: events, peaks, solver statistics and every parameter used.
 - ``muscles.csv`` (runs with ``--muscles``): ``time``, then per muscle (``hill``)
   ``<name>_excitation, _activation, _fibre_length, _fibre_velocity, _force`` and per joint
@@ -32,6 +36,8 @@ TORQUE_COLUMNS = (["time"] + [f"{j}_pid" for j in JOINTS] + [f"{j}_net" for j in
                   + [f"{j}_pid_power" for j in JOINTS] + [f"{j}_net_power" for j in JOINTS])
 COM_COLUMNS = ["time", "comb_x", "comb_y", "com_v_x", "com_v_y", "com_a_x", "com_a_y",
                "com_a_vx", "com_a_vy", "seat_fy", "grf_x", "grf_y", "cop_x"]
+REACTION_POINTS = ("ankle", "knee", "hip", "ground")
+JOINT_FORCE_COLUMNS = ["time"] + [f"{p}_f{a}" for p in REACTION_POINTS for a in "xy"]
 FILES = {"angles": ("joint_angles.csv", ANGLE_COLUMNS),
          "torques": ("joint_torques.csv", TORQUE_COLUMNS),
          "com": ("com.csv", COM_COLUMNS)}
@@ -50,6 +56,8 @@ class Tables:
     assist: dict[str, np.ndarray] | None = None
     """``assist.csv`` columns (runs with an assistive device: per joint ``<joint>_device``,
     ``<joint>_subject``, ``<joint>_subject_without_device`` in N m), else None."""
+    joint_forces: dict[str, np.ndarray] | None = None
+    """``joint_forces.csv`` columns (N; every run writes it), or None for an older folder."""
 
     @property
     def time(self) -> np.ndarray:
@@ -83,7 +91,7 @@ def load_tables(directory: str | Path) -> Tables:
 def optional_tables(directory: Path) -> dict[str, dict[str, np.ndarray]]:
     """``muscles.csv`` and ``assist.csv`` of a folder, for the runs that write them."""
     extra = {}
-    for key in ("muscles", "assist"):
+    for key in ("muscles", "assist", "joint_forces"):
         path = Path(directory) / f"{key}.csv"
         if path.is_file():
             with open(path) as f:

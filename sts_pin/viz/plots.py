@@ -504,3 +504,46 @@ def plot_all(source: Any, out_dir: str | PathLike | None = None, *, dpi: int = 1
                 _save(fig, tmp, name, opts.dpi)
                 names.append(name)
     return [out / f"{n}{ext}" for n in names for ext in SUFFIXES]
+
+
+def joint_reaction_figure(tables: Tables, opts: PlotOptions):
+    """Joint reaction forces (the link below on the link above) at ankle, knee, hip and ground,
+    in N and body weights; None for a folder without ``joint_forces.csv``."""
+    jf = tables.joint_forces
+    if jf is None:
+        return None
+    t = jf["time"]
+    ev = _events(tables)
+    body = body_parameters(tables)
+    weight = body.total_mass * body.gravity
+    fig = Figure(figsize=(7.5, 8.4))
+    axes = fig.subplots(4, 1, sharex=True, gridspec_kw=_grid(
+        fig, left=0.8, right=0.7, top=0.62, bottom=1.0, hgap=0.36, nrows=4))
+    names = {"ankle": "foot on shank", "knee": "shank on thigh", "hip": "thigh on HAT",
+             "ground": "ground on foot"}
+    for ax, (point, what) in zip(axes, names.items()):
+        fx, fy = jf[f"{point}_fx"], jf[f"{point}_fy"]
+        ax.plot(t, fy, color="0.1", lw=1.4, label="y (up +)")
+        ax.plot(t, fx, color=_C_A, lw=1.2, ls="--", label="x (posterior +)")
+        ax.axhline(0.0, color="0.7", lw=0.6)
+        ax.set_ylabel("force (N)")
+        right = ax.secondary_yaxis("right", functions=(lambda f: f / weight, lambda b: b * weight))
+        right.set_ylabel("body weights")
+        mag = np.hypot(fx, fy)
+        i = int(np.argmax(mag))
+        _title(ax, f"{point}: {what} (peak |F| {mag[i]:.0f} N = {mag[i] / weight:.2f} BW at "
+                   f"{t[i]:.2f} s)", loc="left", fontsize=10)
+        ax.grid(alpha=0.25)
+        _mark_events(ax, ev, label=point == "ankle")
+    axes[0].legend(fontsize=8, loc="center right")
+    axes[-1].set_xlabel("time (s)")
+    mode = _summary_get(tables.summary, "parameters", "joints", default="rigid")
+    fig.suptitle(f"Joint reaction forces ({mode} joints)", fontsize=11)
+    _caption(fig, f"The force that the link below exerts on the link above, world axes (x posterior, "
+             f"y up); body weight {weight:.0f} N (the modelled body). Rigid joints: Pinocchio's RNEA "
+             "constraint forces; compliant joints: the TC1-TC3 and GTC coupling forces. The seat "
+             "pushes on the HAT at the hip, so it relieves every joint while seated.")
+    return fig
+
+
+register("joint_reactions", joint_reaction_figure)
