@@ -186,3 +186,131 @@ class Body:
         """
         forces, moment = self.reaction_forces(q, v, a, seat_force)
         return forces[3].copy(), moment
+
+
+COORDS = ("x", "y", "z")
+"""Per link of the compliant body: prismatic x, prismatic y, revolute z (its absolute angle)."""
+
+
+class CompliantBody:
+    """The bond graph's compliant chain (thesis §4.4; DESIGN.md §4): every link, foot included,
+    is a planar body of its own, built in code from a fixed root as prismatic x → prismatic y →
+    revolute z, so nq = nv = 12 and q̇ = v. Per link the coordinates are the world (x, y) of its
+    origin (its proximal joint point: GTC, ankle, knee, hip) and its absolute angle.
+
+    Pinocchio gives the dynamics (ABA and its derivatives, RNEA). The point kinematics the
+    couplings need are those of a planar rigid body, p = X + R(θ) r, written in numpy so that all
+    links go in one vectorised step (tests/test_compliant.py checks them against Pinocchio's
+    frame Jacobians).
+    """
+
+    n = 12
+
+    def __init__(self, params: BodyParameters | None = None):
+        self.params = params or BodyParameters()
+        links = self.params.links
+        model = pin.Model()
+        model.gravity = pin.Motion(np.array([0.0, -self.params.gravity, 0.0]), _ZERO3)
+        self._rz = []
+        for link in links:
+            jx = model.addJoint(0, pin.JointModelPX(), pin.SE3.Identity(), f"{link.name}_x")
+            jy = model.addJoint(jx, pin.JointModelPY(), pin.SE3.Identity(), f"{link.name}_y")
+            jz = model.addJoint(jy, pin.JointModelRZ(), pin.SE3.Identity(), f"{link.name}_z")
+            ixx, iyy, izz, ixy, ixz, iyz = link.inertia
+            inertia = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
+            model.appendBodyToJoint(jz, pin.Inertia(link.mass, np.array([link.com_x, 0.0, 0.0]), inertia),
+                                    pin.SE3.Identity())
+            model.addFrame(pin.Frame(link.name, jz, pin.SE3.Identity(), pin.FrameType.BODY))
+            self._rz.append(jz)
+        self.model = model
+        self.data = model.createData()
+        if (model.nq, model.nv) != (12, 12):
+            raise RuntimeError(f"expected nq = nv = 12, got {model.nq}, {model.nv}")
+        self.labels = tuple(f"{link.name}_{c}" for link in links for c in COORDS)
+        self.masses = np.array([link.mass for link in links])
+        self.lengths = np.array([link.length for link in links])
+        self.com_x = np.array([link.com_x for link in links])
+        self.total_mass = float(self.masses.sum())
+        self.weights = self.masses / self.total_mass
+        self.foot_mass = float(self.masses[0])
+        self.ankle_position = np.array([links[0].length, 0.0])
+        # relative joint angles φ = D q (ankle = shank − foot, knee = thigh − shank, hip = HAT − thigh)
+        D = np.zeros((3, 12))
+        for j in range(3):
+            D[j, 3 * (j + 1) + 2], D[j, 3 * j + 2] = 1.0, -1.0
+        self.D = D
+
+    # ---- coordinates ----
+    def from_rigid(self, q_rel: np.ndarray, foot_angle: float = 0.0) -> np.ndarray:
+        """Coordinates of the undeformed chain with relative angles ``q_rel`` (foot flat), 12."""
+        theta = foot_angle + np.concatenate([[0.0], np.cumsum(q_rel)])
+        x = np.zeros((4, 3))
+        x[:, 2] = theta
+        for k in range(1, 4):
+            x[k, :2] = x[k - 1, :2] + self.lengths[k - 1] * np.array([np.cos(theta[k - 1]), np.sin(theta[k - 1])])
+        return x.ravel()
+
+    @staticmethod
+    def split(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(origins 4×2, angles 4) of the coordinates."""
+        Q = q.reshape(4, 3)
+        return Q[:, :2], Q[:, 2]
+
+    def relative_angles(self, q: np.ndarray) -> np.ndarray:
+        return self.D @ q
+
+    def distal_offsets(self, theta: np.ndarray) -> np.ndarray:
+        """R(θ)(L, 0) of every link, 4×2: its distal joint point less its origin."""
+        return self.lengths[:, None] * np.column_stack([np.cos(theta), np.sin(theta)])
+
+    def com_offsets(self, theta: np.ndarray) -> np.ndarray:
+        """R(θ)(com_x, 0) of every link, 4×2."""
+        return self.com_x[:, None] * np.column_stack([np.cos(theta), np.sin(theta)])
+
+    def joint_points(self, q: np.ndarray) -> np.ndarray:
+        """(x, y) of ankle, knee, hip (the upper link's origin) and head, 4×2, m."""
+        X, th = self.split(q)
+        return np.vstack([X[1:], X[3] + self.distal_offsets(th)[3]])
+
+    # ---- whole-body centre of mass (four links, eq 36) ----
+    def com(self, q: np.ndarray) -> np.ndarray:
+        X, th = self.split(q)
+        return self.weights @ (X + self.com_offsets(th))
+
+    def com_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Four-link COM (x, y), its 2×12 Jacobian and the links' COM offsets R(θ)c (4×2)."""
+        X, th = self.split(q)
+        s = self.com_offsets(th)
+        J = np.zeros((2, 4, 3))
+        J[0, :, 0] = J[1, :, 1] = self.weights
+        J[0, :, 2], J[1, :, 2] = -self.weights * s[:, 1], self.weights * s[:, 0]
+        return self.weights @ (X + s), J.reshape(2, 12), s
+
+    # ---- dynamics ----
+    def aba(self, q, v, tau):
+        return pin.aba(self.model, self.data, q, v, tau)
+
+    def aba_derivatives(self, q, v, tau):
+        """(∂q̈/∂q, ∂q̈/∂v, M⁻¹) at fixed generalized force."""
+        return pin.computeABADerivatives(self.model, self.data, q, v, tau)
+
+    def rnea(self, q, v, a):
+        return pin.rnea(self.model, self.data, q, v, a).copy()
+
+    def gravity_force(self, q) -> np.ndarray:
+        """Generalized gravity g(q), 12 (N and N m)."""
+        return pin.computeGeneralizedGravity(self.model, self.data, q).copy()
+
+    def frame_jacobian(self, q, link: str, point) -> np.ndarray:
+        """Pinocchio's world-aligned 2×12 Jacobian of a point (link-local (x, y)) — for tests."""
+        fid = self.model.getFrameId(link)
+        pin.computeJointJacobians(self.model, self.data, q)
+        pin.updateFramePlacements(self.model, self.data)
+        J = pin.getFrameJacobian(self.model, self.data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        M = self.data.oMf[fid]
+        r = M.rotation @ np.array([point[0], point[1], 0.0])
+        return (J[:3] + np.cross(J[3:].T, r).T)[:2]
+
+    def energy(self, q, v) -> float:
+        return float(pin.computeKineticEnergy(self.model, self.data, q, v)
+                     + pin.computePotentialEnergy(self.model, self.data, q))

@@ -125,11 +125,13 @@ def build(config: SimulationConfig, checks: bool = True) -> tuple[System, Initia
         model_a.seat = Seat(config.model_a.seat, seat_height)
         hold = hold - jy * seat_force
         model_v.seat_plan = _seat_plan(config, trajectory, seat_height, seat_force, jy)
+    start_v = start_a = np.concatenate([q0, np.zeros(3)])
+    if config.joints == "compliant":
+        model_v, model_a, start_v, start_a, hold = _compliant_start(config, model_v, model_a, q0,
+                                                                    hold, trajectory)
     actuator = make_actuator(config)
     system = assemble(model_v, model_a, pid, trajectory, actuator, assist)
-    parts = {model_v.name: np.concatenate([q0, np.zeros(3)]),
-             model_a.name: np.concatenate([q0, np.zeros(3)]),
-             pid.name: pid.integral_for(hold)}
+    parts = {model_v.name: start_v, model_a.name: start_a, pid.name: pid.integral_for(hold)}
     if actuator is not None:
         parts[actuator.name] = actuator.initial_state(q0, np.zeros(3), hold)
     x0 = system.layout.pack(parts)
@@ -139,6 +141,52 @@ def build(config: SimulationConfig, checks: bool = True) -> tuple[System, Initia
     seat_x = seat_x if config.motion == "stand-to-sit" and config.model_a.seat.enabled else float(hip[0])
     return system, InitialState(x0, q0, seated.residual, sag, seat_force, seat_height, planned,
                                 seat_x, hold + device, family, start_acc)
+
+
+def _compliant_start(config: SimulationConfig, model_v, model_a, q0, hold, trajectory):
+    """The compliant models and their static start: the rigid start posture ``q0`` (relative
+    angles) with the coupling deformations and the foot tilt that balance it.
+
+    Model-A: unknowns are the four link origins, the foot's angle and the PID torque (the
+    relative angles stay q0, so the PID's error is zero); model-V: its twelve coordinates (its PD
+    shares the COM force by mass, so without a hip plan force its couplings carry nothing).
+    Returns (model-V, model-A, their states, the PID torque that holds model-A)."""
+    from scipy.optimize import least_squares
+
+    from .body import CompliantBody
+    from .compliant import CompliantModelA, CompliantModelV
+
+    body_v, body_a = CompliantBody(config.body), CompliantBody(config.body)
+    cv = CompliantModelV(body_v, config.model_v)
+    cv.seat_plan = model_v.seat_plan
+    ca = CompliantModelA(body_a, config.model_a, model_a.seat)
+    zero = np.zeros(12)
+    comb = trajectory(0.0)
+    comb_pos, comb_vel = np.array(comb[:2]), np.array(comb[2:])
+    rigid = body_a.from_rigid(q0)
+
+    def coords_a(z):
+        c = body_a.from_rigid(q0, z[8]).reshape(4, 3)
+        c[:, :2] = z[:8].reshape(4, 2)
+        return c.ravel()
+
+    def residual_a(z):
+        c = coords_a(z)
+        return ca.force(c, zero, z[9:]) - body_a.gravity_force(c)
+
+    z0 = np.concatenate([rigid.reshape(4, 3)[:, :2].ravel(), [0.0], hold])
+    za = least_squares(residual_a, z0, method="lm", xtol=1e-15, ftol=1e-15, gtol=1e-15,
+                       x_scale=np.r_[np.full(9, 1e-6), np.ones(3)]).x
+    qa = coords_a(za)
+
+    def residual_v(c):
+        return cv.force(c, zero, comb_pos, comb_vel, 0.0) - body_v.gravity_force(c)
+
+    qv = rigid
+    if np.abs(residual_v(rigid)).max() > 1e-9:
+        qv = least_squares(residual_v, rigid, method="lm", xtol=1e-15, ftol=1e-15, gtol=1e-15,
+                           x_scale=1e-6).x
+    return cv, ca, np.concatenate([qv, zero]), np.concatenate([qa, zero]), za[9:]
 
 
 def _landing(config: SimulationConfig, model_v, model_a, trajectory, sag, lo, hi):

@@ -57,9 +57,6 @@ class ComSource:
         return Partials()
 
 
-_Q, _V = slice(0, 3), slice(3, 6)
-
-
 class BodyComponent:
     """Model-V or model-A as a component: state (q, v), q̇ = v, v̇ = the model's acceleration.
 
@@ -79,31 +76,39 @@ class BodyComponent:
         self.inputs = tuple(inputs)
         self.torque_input = torque_input
         self.outputs = ()
-        self.state_outputs = {f"{self.name}.q": _Q, f"{self.name}.v": _V}
-        self._dx = np.empty(6)
-        self._jac = np.zeros((6, 6))
-        self._jac[_Q, _V] = np.eye(3)
+        n = len(self.state_labels) // 2
+        self._q, self._v = slice(0, n), slice(n, 2 * n)
+        angle_map = getattr(model, "angle_map", None)
+        if angle_map is None:  # rigid: the state is (θ, ω) itself
+            self.state_outputs = {f"{self.name}.q": self._q, f"{self.name}.v": self._v}
+        else:  # compliant: the joint angles are a linear map of the link coordinates
+            zero = np.zeros_like(angle_map)
+            self.state_outputs = {f"{self.name}.q": np.hstack([angle_map, zero]),
+                                  f"{self.name}.v": np.hstack([zero, angle_map])}
+        self._dx = np.empty(2 * n)
+        self._jac = np.zeros((2 * n, 2 * n))
+        self._jac[self._q, self._v] = np.eye(n)
 
     def _args(self, t, u):
         args = [u[name] for name in self.inputs]
         return args + [t] if self.pass_time else args
 
     def evaluate(self, t, x, u):
-        q, v = x[_Q], x[_V]
+        q, v = x[self._q], x[self._v]
         dx = self._dx.copy()
-        dx[_Q] = v
-        dx[_V] = self.model.acceleration(q, v, *self._args(t, u))
+        dx[self._q] = v
+        dx[self._v] = self.model.acceleration(q, v, *self._args(t, u))
         return dx, {}
 
     def partials(self, t, x, u) -> Partials:
-        q, v = x[_Q], x[_V]
+        q, v = x[self._q], x[self._v]
         parts = self.model.acceleration_partials(q, v, *self._args(t, u))
         jac = self._jac.copy()
-        jac[_V, _Q], jac[_V, _V] = parts[0], parts[1]
+        jac[self._v, self._q], jac[self._v, self._v] = parts[0], parts[1]
         out = Partials(dx_dx=jac)
         if self.torque_input is not None:
-            dtau = np.zeros((6, 3))
-            dtau[_V] = parts[2]
+            dtau = np.zeros((jac.shape[0], 3))
+            dtau[self._v] = parts[2]
             out.dx_du[self.torque_input] = dtau
         return out
 

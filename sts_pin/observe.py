@@ -31,8 +31,27 @@ class Observer:
         comb, com_v, com_a, com_a_vel, grf = (np.empty((n, 2)) for _ in range(5))
         seat_force, moment = np.empty(n), np.empty(n)
         joint_forces = np.empty((n, 8))
+        compliant = getattr(ma, "compliant", False)
+        if compliant:  # the models' own coordinates (12 positions, 12 rates)
+            xv = X[system.layout.slices[mv.name]].T
+            xa = X[system.layout.slices[ma.name]].T
+            deformation = np.empty((n, 8))
         for k in range(n):
             comb[k] = system.trajectory(float(t[k]))[:2]
+            if compliant:
+                half = xa.shape[1] // 2
+                ca, cva = xa[k, :half], xa[k, half:]
+                com_v[k] = mv.body.com(xv[k, :half])
+                c_a, J_a, _ = ma.body.com_jacobian(ca)
+                com_a[k], com_a_vel[k] = c_a, J_a @ cva
+                sig = system.signals(float(t[k]), X[:, k])
+                tau_pid[k], tau_drive = sig["model_a.pid.torque"], sig[system.torque_signal]
+                tau_subject[k] = sig[subject]
+                tau_net[k] = ma.net_torque(qa[k], va[k], tau_drive)
+                seat_force[k] = ma.seat_force(ca, cva)[0]
+                forces, moment[k], delta = ma.reactions(ca, cva)
+                joint_forces[k], grf[k], deformation[k] = forces.ravel(), forces[3], delta.ravel()
+                continue
             com_v[k] = mv.body.com(qv[k])
             c_a, J_a = ma.body.com_jacobian(qa[k])
             com_a[k], com_a_vel[k] = c_a, J_a @ va[k]
@@ -49,13 +68,16 @@ class Observer:
             joint_forces[k], grf[k] = forces.ravel(), forces[3]
         loaded = grf[:, 1] >= UNLOADED_FORCE
         cop_x = np.where(loaded, moment / np.where(loaded, grf[:, 1], 1.0), np.nan)
-        return {"time": t, "angles_v": qv, "angles_a": qa, "rates_v": vv, "rates_a": va,
+        out = {"time": t, "angles_v": qv, "angles_a": qa, "rates_v": vv, "rates_a": va,
                 "integral": z, "tau_pid": tau_pid, "tau_net": tau_net,
                 "tau_subject": tau_subject, "tau_assist": tau_assist,
                 "power_pid": tau_pid * va + 0.0, "power_net": tau_net * va + 0.0,
                 "comb": comb, "com_v": com_v, "com_a": com_a, "com_a_vel": com_a_vel,
                 "seat_force": seat_force, "grf": grf, "joint_forces": joint_forces, "cop_x": cop_x, "loaded": loaded,
                 "cushion_v": mv.cushion.fraction(qv), "cushion_a": ma.cushion.fraction(qa)}
+        if compliant:
+            out["coupling_deformation"] = deformation
+        return out
 
     def at(self, t: float, x: np.ndarray) -> dict[str, np.ndarray]:
         """Outputs at one time (arrays keep a leading length-1 axis)."""

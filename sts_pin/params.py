@@ -259,6 +259,73 @@ class SeatLandingParameters:
 
 
 @dataclass(frozen=True)
+class Coupling:
+    """A translational coupling of the compliant joints (thesis §4.4, Figure 8, Table 3): a linear
+    spring-damper between the two joint points, per world axis (x, y; z does not arise in the
+    plane)."""
+
+    stiffness: tuple[float, float] = (1e8, 1e8)
+    """C of the x and y bonds, N/m (Table 3)."""
+    damping: tuple[float, float] = (1e4, 1e4)
+    """R of the x and y bonds, N s/m (Table 3)."""
+
+    def __post_init__(self) -> None:
+        for name, values, check in (("stiffness", self.stiffness, _positive),
+                                    ("damping", self.damping, _non_negative)):
+            if not isinstance(values, tuple) or len(values) != 2:
+                raise ParameterError(f"{name} needs 2 values (x, y), got {values!r}")
+            for axis, value in zip("xy", values):
+                check(f"{name}[{axis}]", value, 1e12, "N/m" if name == "stiffness" else "N s/m")
+
+
+@dataclass(frozen=True)
+class RotationalRestraint:
+    """The foot's rotational ground restraint (DESIGN.md §2): GTC is one point, which would let
+    the foot spin, so a torsional spring-damper about z holds the foot flat.
+
+    Stiffness: GTC's own 6·10^8 N/m (Table 3) acting at both ends of the 0.11 m foot,
+    C·L² = 7.26·10^6 N m/rad. Table 4's CRC x/y value, 10^5 N m/rad, tilts the foot 0.1° while
+    the centre of pressure lies behind the heel (ground moment up to ≈ 200 N m), which lowers
+    the seated hip by tenths of a mm and moves up to 80 N from the feet to the seat (2e5 N/m):
+    measured, the net torques then differ from rigid mode's by 30 % of their peak and the
+    reaction forces by 16 % of body weight (docs/MODEL.md). Damping: Table 4's CRC x/y 10^2 N m s/rad (≈ GTC's
+    10^4 N s/m · L² = 121)."""
+
+    stiffness: float = 7.26e6
+    """N m/rad (Table 3 GTC stiffness × foot length²)."""
+    damping: float = 1e2
+    """N m s/rad (Table 4, CRC x/y)."""
+
+    def __post_init__(self) -> None:
+        _positive("stiffness", self.stiffness, 1e12, "N m/rad")
+        _non_negative("damping", self.damping, 1e10, "N m s/rad")
+
+
+@dataclass(frozen=True)
+class CouplingParameters:
+    """The compliant joints' couplings (``joints = "compliant"``; thesis §4.4, Tables 3-4): TC1 at
+    the ankle, TC2 at the knee, TC3 at the hip, GTC between the forefoot and the ground."""
+
+    tc1: Coupling = Coupling((1e8, 1e8), (1e4, 1e4))
+    """Ankle (Table 3)."""
+    tc2: Coupling = Coupling((5e7, 5e7), (9e3, 9e3))
+    """Knee (Table 3)."""
+    tc3: Coupling = Coupling((4e7, 4e7), (8e3, 8e3))
+    """Hip (Table 3)."""
+    ground: Coupling = Coupling((6e8, 6e8), (1e4, 1e4))
+    """GTC, forefoot to ground (Table 3)."""
+    ground_rotation: RotationalRestraint = RotationalRestraint()
+    """Keeps the foot flat (DESIGN.md §2; Table 4's CRC x/y values)."""
+
+    def stiffness_matrix(self) -> tuple[tuple[float, float], ...]:
+        """(x, y) stiffness of (GTC, TC1, TC2, TC3), N/m."""
+        return tuple(c.stiffness for c in (self.ground, self.tc1, self.tc2, self.tc3))
+
+    def damping_matrix(self) -> tuple[tuple[float, float], ...]:
+        return tuple(c.damping for c in (self.ground, self.tc1, self.tc2, self.tc3))
+
+
+@dataclass(frozen=True)
 class ModelVParameters:
     """The virtual body (CNS) of thesis §4.6, §5.2: COM PD, learned damping, model-V limits."""
 
@@ -273,6 +340,8 @@ class ModelVParameters:
     seat_plan: SeatPlanParameters = SeatPlanParameters()
     seat_landing: SeatLandingParameters = SeatLandingParameters()
     """Used by stand-to-sit only (``motion``)."""
+    couplings: CouplingParameters = CouplingParameters()
+    """Compliant joints of model-V (used when ``SimulationConfig.joints`` is ``compliant``)."""
 
     def __post_init__(self) -> None:
         _positive("com_stiffness", self.com_stiffness, 1e8, "N/m")
@@ -319,6 +388,7 @@ MUSCLES = ("glut_max2", "psoas", "semimem", "rect_fem", "bifemsh", "vas_int", "m
            "tib_ant")
 """The nine muscles of ``squatToStand_3dof9musc.osim`` (OpenSim Moco), without the ``_r``."""
 MUSCLE_MODELS = ("none", "alternate-hill", "hill")
+JOINT_MODES = ("rigid", "compliant")
 
 
 def _per_muscle(name: str, names: tuple, values: tuple, check) -> None:
@@ -488,6 +558,8 @@ class ModelAParameters:
     """Nine-muscle model, used when ``SimulationConfig.muscles`` is ``hill``."""
     alternate_hill: AlternateHillParameters = AlternateHillParameters()
     """Thesis muscle, used when ``SimulationConfig.muscles`` is ``alternate-hill``."""
+    couplings: CouplingParameters = CouplingParameters()
+    """Compliant joints of model-A (used when ``SimulationConfig.joints`` is ``compliant``)."""
 
     def __post_init__(self) -> None:
         _per_joint("physiological_damping", self.physiological_damping, _non_negative, 1e4, "N m s/rad")
@@ -712,8 +784,17 @@ class SimulationConfig:
     """What turns the PID torque demand into joint torque: ``none`` (the PID torque itself),
     ``alternate-hill`` (thesis eq 5-12, ``model_a.alternate_hill``) or ``hill`` (nine
     De Groote 2016 musculotendons, ``model_a.muscles``)."""
+    joints: str = "rigid"
+    """``rigid`` (ideal revolutes, foot welded at GTC; the fast default) or ``compliant`` (the
+    bond graph's joints: each link a planar body held by the TC1-TC3 and GTC couplings of
+    Table 3 and the foot's rotational ground restraint, ``model_*.couplings``)."""
 
     def __post_init__(self) -> None:
+        if self.joints not in JOINT_MODES:
+            raise ParameterError(f"joints must be one of {', '.join(JOINT_MODES)}, got {self.joints!r}")
+        if self.joints == "compliant" and (self.muscles != "none" or self.assist.kind != "none"):
+            raise ParameterError("joints = compliant runs with muscles = none and assist.kind = none "
+                                 f"only, got muscles = {self.muscles}, assist.kind = {self.assist.kind}")
         if self.motion not in MOTIONS:
             raise ParameterError(f"motion must be one of {', '.join(MOTIONS)}, got {self.motion!r}")
         if self.muscles not in MUSCLE_MODELS:

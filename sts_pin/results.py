@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from .params import JOINTS, ParameterError
-from .tables import FILES, JOINT_FORCE_COLUMNS, Tables, write_csv
+from .tables import DEFORMATION_COLUMNS, FILES, JOINT_FORCE_COLUMNS, Tables, write_csv
 
 
 
@@ -55,6 +55,9 @@ class Result:
     joint_forces: np.ndarray | None = None
     """Joint reaction forces, N × 8 in ``JOINT_FORCE_COLUMNS`` order (after ``time``): the force
     of the link below on the link above at ankle, knee, hip and ground, world (x, y), N."""
+    coupling_deformation: np.ndarray | None = None
+    """Compliant joints only: deformation δ = p_lower − p_upper of TC1 (ankle), TC2 (knee),
+    TC3 (hip) and GTC (ground), N × 8 as (x, y) pairs, m; None in rigid mode."""
     tau_subject: np.ndarray | None = None
     """The subject's own joint torque (PID output, or the muscles' torque), N m."""
     tau_assist: np.ndarray | None = None
@@ -91,7 +94,8 @@ class Result:
             muscles = muscle_table(self.muscles, self.time)[1]
         assist = self.assist_table()[1] if self.baseline_subject is not None else None
         return Tables(angles=angles, torques=torques, com=com, summary=self.summary, muscles=muscles,
-                      assist=assist, joint_forces=self.joint_force_table()[1])
+                      assist=assist, joint_forces=self.joint_force_table()[1],
+                      coupling_deformation=self.deformation_table()[1])
 
     def joint_force_table(self) -> tuple[list[str], dict[str, np.ndarray] | None]:
         """``joint_forces.csv`` (see :mod:`sts_pin.tables`)."""
@@ -100,6 +104,15 @@ class Result:
         table = {"time": self.time}
         table.update({c: self.joint_forces[:, i] for i, c in enumerate(JOINT_FORCE_COLUMNS[1:])})
         return JOINT_FORCE_COLUMNS, table
+
+    def deformation_table(self) -> tuple[list[str], dict[str, np.ndarray] | None]:
+        """``coupling_deformation.csv`` (compliant joints; mm, see :mod:`sts_pin.tables`)."""
+        if self.coupling_deformation is None:
+            return DEFORMATION_COLUMNS, None
+        table = {"time": self.time}
+        table.update({c: 1e3 * self.coupling_deformation[:, i]
+                      for i, c in enumerate(DEFORMATION_COLUMNS[1:])})
+        return DEFORMATION_COLUMNS, table
 
     def state(self, label: str) -> np.ndarray:
         """One state's time series, by label (``result.state_labels`` lists them)."""
@@ -144,6 +157,8 @@ class Result:
                 write_csv(tmp / "assist.csv", *self.assist_table())
             if self.joint_forces is not None:
                 write_csv(tmp / "joint_forces.csv", *self.joint_force_table())
+            if self.coupling_deformation is not None:
+                write_csv(tmp / "coupling_deformation.csv", *self.deformation_table())
             (tmp / "summary.json").write_text(json.dumps(summary_json(self.summary), indent=2) + "\n")
             if "parameters" in self.summary:
                 (tmp / "scenario.toml").write_text(scenario_toml(self.summary))

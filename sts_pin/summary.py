@@ -131,6 +131,22 @@ def peak_joint_reactions(an: Analysis, weight: float) -> dict:
     return out
 
 
+def max_coupling_deformation(an: Analysis) -> dict | None:
+    """Compliant joints: per coupling (ankle TC1, knee TC2, hip TC3, ground GTC) the largest
+    |δ| (mm) and its time, and the largest of all; None in rigid mode."""
+    from .tables import REACTION_POINTS
+
+    if "coupling_deformation" not in an.out:
+        return None
+    out = {}
+    for k, point in enumerate(REACTION_POINTS):
+        d, t_d = an.peak(lambda o, k=k: 1e3 * np.hypot(o["coupling_deformation"][:, 2 * k],
+                                                      o["coupling_deformation"][:, 2 * k + 1]))
+        out[point] = {"max_mm": d, "time": t_d}
+    out["largest_mm"] = max(out[p]["max_mm"] for p in REACTION_POINTS)
+    return out
+
+
 def sit_to_stand_events(an: Analysis, seat_enabled: bool, motion: str = "sit-to-stand") -> dict:
     """Movement onset, seat-off and end of rise (stand-to-sit: seat contact and end of descent),
     peak COM velocities and peak trunk flexion.
@@ -288,7 +304,9 @@ def build_summary(r, init, stats, config: SimulationConfig, observer, sol) -> di
     legs = "one leg" if config.body.legs == 1 else "both legs lumped"
     summary = {
         "model": "HAT on %s of a %.2f m, %.1f kg subject (Table 1 masses are Dumas 2007 fractions); "
-                 "rigid joints, foot fixed at GTC" % (legs, config.body.stature, mass),
+                 "%s" % (legs, config.body.stature, mass,
+                         "rigid joints, foot fixed at GTC" if config.joints == "rigid" else
+                         "compliant joints (TC1-TC3, GTC, Table 3) and a rotational ground restraint"),
         "subject": describe(config),
         "convention": "x posterior, y up; angles relative about z, CCW positive; standing = ankle 90, "
                       "knee 0, hip 0 deg; positive torque = ankle dorsiflexion, knee extension, hip flexion",
@@ -296,6 +314,8 @@ def build_summary(r, init, stats, config: SimulationConfig, observer, sol) -> di
         "peak_pid_torque": peak_torques(an, "tau_pid", mass),
         "subject_torque": subject_torque(an),
         "peak_joint_reaction": peak_joint_reactions(an, system.model_a.body.total_mass * config.body.gravity),
+        "joints": config.joints,
+        "max_coupling_deformation": max_coupling_deformation(an),
         "max_tracking_error_deg": track,
         "max_com_tracking_error_m": com_err,
         "max_cushion_fraction": cushion,

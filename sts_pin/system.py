@@ -68,10 +68,14 @@ class System:
         self.layout = StateLayout(order)
         self._by_name = {c.name: c for c in self.components}
         self._state_signals: dict[str, slice] = {}
+        self._linear_signals: dict[str, tuple[slice, np.ndarray]] = {}
         for comp in self.components:
             for sig, local in comp.state_outputs.items():
-                self._state_signals[sig] = self.layout.sub(comp.name, local)
-        known = set(self._state_signals)
+                if isinstance(local, slice):
+                    self._state_signals[sig] = self.layout.sub(comp.name, local)
+                else:  # a constant linear map of the own state (compliant joints: relative angles)
+                    self._linear_signals[sig] = (self.layout.slices[comp.name], np.asarray(local, dtype=float))
+        known = set(self._state_signals) | set(self._linear_signals)
         for comp in self.components:
             missing = [u for u in comp.inputs if u not in known]
             if missing:
@@ -83,6 +87,7 @@ class System:
                 known.add(y)
         self._order = [(c, self.layout.slices[c.name]) for c in self.components]
         self._state_items = list(self._state_signals.items())
+        self._linear_items = list(self._linear_signals.items())
         self.n_rhs = 0
         self.n_jac = 0
 
@@ -126,6 +131,8 @@ class System:
 
     def _evaluate(self, t, x):
         sig = {name: x[s] for name, s in self._state_items}
+        for name, (s, A) in self._linear_items:
+            sig[name] = A @ x[s]
         dx = np.empty(self.layout.size)
         for comp, s in self._order:
             d, y = comp.evaluate(t, x[s], sig)
@@ -147,12 +154,16 @@ class System:
         n = self.layout.size
         _, sig = self._evaluate(t, x)
         cols = self._state_signals          # a state-copy signal's du/dx selects these columns
+        linear = self._linear_signals       # a linear state signal's du/dx is its matrix
         dsig: dict[str, np.ndarray] = {}    # du/dx of the other signals that depend on x
         jac = np.zeros((n, n))
 
         def add(target, d, name):
             if name in cols:
                 target[:, cols[name]] += d
+            elif name in linear:
+                s, A = linear[name]
+                target[:, s] += d @ A
             elif name in dsig:
                 target += d @ dsig[name]
 
@@ -173,7 +184,10 @@ class System:
         return jac
 
     def state_signal(self, x: np.ndarray, name: str) -> np.ndarray:
-        """A state-copy signal (``model_a.q`` …) of a state or of a time series (columns = time)."""
+        """A state signal (``model_a.q`` …) of a state or of a time series (columns = time)."""
+        if name in self._linear_signals:
+            s, A = self._linear_signals[name]
+            return A @ x[s]
         return x[self._state_signals[name]]
 
     def limit_margin(self, t: float, x: np.ndarray) -> float:

@@ -15,6 +15,10 @@ Column names and units are those of the CSV files (thesis convention, DESIGN.md 
   ground_fx, ground_fy`` (N): the force that the link below exerts on the link above (the ground
   on the foot, the foot on the shank, the shank on the thigh, the thigh on the HAT), world axes
   (x posterior, y up). Standing still, ``knee_fy`` is the weight of thigh and HAT.
+- ``coupling_deformation.csv`` (``joints = compliant`` only): ``time``, ``ankle_dx, ankle_dy,
+  knee_dx, knee_dy, hip_dx, hip_dy, ground_dx, ground_dy`` (mm): the deformation of TC1, TC2,
+  TC3 and GTC, δ = (point on the link below) − (point on the link above), world axes; the
+  coupling force on the link above is C δ + R δ̇.
 - ``summary.json``: events, peaks, solver statistics and every parameter used.
 - ``muscles.csv`` (runs with ``--muscles``): ``time``, then per muscle (``hill``)
   ``<name>_excitation, _activation, _fibre_length, _fibre_velocity, _force`` and per joint
@@ -38,6 +42,7 @@ COM_COLUMNS = ["time", "comb_x", "comb_y", "com_v_x", "com_v_y", "com_a_x", "com
                "com_a_vx", "com_a_vy", "seat_fy", "grf_x", "grf_y", "cop_x"]
 REACTION_POINTS = ("ankle", "knee", "hip", "ground")
 JOINT_FORCE_COLUMNS = ["time"] + [f"{p}_f{a}" for p in REACTION_POINTS for a in "xy"]
+DEFORMATION_COLUMNS = ["time"] + [f"{p}_d{a}" for p in REACTION_POINTS for a in "xy"]
 FILES = {"angles": ("joint_angles.csv", ANGLE_COLUMNS),
          "torques": ("joint_torques.csv", TORQUE_COLUMNS),
          "com": ("com.csv", COM_COLUMNS)}
@@ -58,6 +63,8 @@ class Tables:
     ``<joint>_subject``, ``<joint>_subject_without_device`` in N m), else None."""
     joint_forces: dict[str, np.ndarray] | None = None
     """``joint_forces.csv`` columns (N; every run writes it), or None for an older folder."""
+    coupling_deformation: dict[str, np.ndarray] | None = None
+    """``coupling_deformation.csv`` columns (mm; compliant joints), else None."""
 
     @property
     def time(self) -> np.ndarray:
@@ -91,7 +98,7 @@ def load_tables(directory: str | Path) -> Tables:
 def optional_tables(directory: Path) -> dict[str, dict[str, np.ndarray]]:
     """``muscles.csv`` and ``assist.csv`` of a folder, for the runs that write them."""
     extra = {}
-    for key in ("muscles", "assist", "joint_forces"):
+    for key in ("muscles", "assist", "joint_forces", "coupling_deformation"):
         path = Path(directory) / f"{key}.csv"
         if path.is_file():
             with open(path) as f:
