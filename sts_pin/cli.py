@@ -12,14 +12,14 @@ import time
 import warnings
 from importlib import metadata
 
-from .params import METHODS, MUSCLE_MODELS, ParameterError, SimulationConfig
+from .params import JOINT_MODES, METHODS, MUSCLE_MODELS, ParameterError, SimulationConfig
 from .paramtree import from_toml, set_path
 
 #: Options that are shorthands for a parameter path (conflicting with ``--set`` of that path).
 SHORTHANDS = {"method": "solver.method", "rtol": "solver.rtol", "atol": "solver.atol",
               "dt": "solver.dt", "t_end": "solver.t_end", "fd_jacobian": "solver.analytic_jacobian",
               "no_seat": "model_a.seat.enabled", "ankle_deg": "initial.ankle_deg",
-              "trajectory": "trajectory_csv", "muscles": "muscles"}
+              "trajectory": "trajectory_csv", "muscles": "muscles", "joints": "joints"}
 
 
 def apply_override(config: SimulationConfig, assignment: str) -> SimulationConfig:
@@ -133,6 +133,8 @@ def config_from_args(args) -> SimulationConfig:
         flags["no_seat"] = False
     if getattr(args, "muscles", None):
         flags["muscles"] = args.muscles
+    if getattr(args, "joints", None):
+        flags["joints"] = args.joints
     assignments = [(SHORTHANDS[k], v) for k, v in flags.items() if v is not None]
     assignments += [tuple(a.split("=", 1)) if "=" in a else (a, None) for a in args.set or []]
     # Solver fields are applied together: t_end and dt constrain each other.
@@ -178,6 +180,12 @@ def _simulate(args) -> int:
         events = f"seat-off {_fmt(ev['seat_off'], ' s')}, end of rise {_fmt(ev['end_of_rise'], ' s')}"
     print(f"  {events}, "
           f"max |COM-A - COMB| {s['max_com_tracking_error_m'] * 1e3:.1f} mm")
+    jr = s["peak_joint_reaction"]
+    line = ", ".join(f"{p} {jr[p]['peak_N']:.0f} N ({jr[p]['peak_body_weights']:.2f} BW)"
+                     for p in ("ankle", "knee", "hip", "ground"))
+    print(f"  peak joint reaction: {line}")
+    if s.get("max_coupling_deformation"):
+        print(f"  largest coupling deformation {s['max_coupling_deformation']['largest_mm'] * 1e3:.2f} um")
     behind = s["centre_of_pressure"]["behind_heel_intervals"]
     if behind:
         spans = ", ".join(f"{a:.2f}-{b:.2f} s" for a, b in behind)
@@ -250,8 +258,8 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     sim = sub.add_parser("simulate", help="run a sit-to-stand and write CSVs, summary.json, .mot/.sto",
                          description="Run a sit-to-stand and write joint_angles.csv, "
-                                     "joint_torques.csv, com.csv, summary.json, motion.mot and "
-                                     "moments.sto into --out.")
+                                     "joint_torques.csv, com.csv, joint_forces.csv, summary.json, "
+                                     "motion.mot and moments.sto into --out.")
     sim.add_argument("--out", required=True, help="output folder (must not exist or be empty, unless --force)")
     sim.add_argument("--force", action="store_true",
                      help="replace an existing sts-pin output folder as a whole, once the run succeeded")
@@ -287,6 +295,9 @@ def build_parser() -> argparse.ArgumentParser:
                      help="override any parameter, e.g. model_a.pid.kp='(5e4,4e4,3e4)' or body.hat.mass=50")
     sim.add_argument("--muscles", choices=MUSCLE_MODELS, default=None,
                      help="what turns the PID torque into joint torque (default none: the PID torque)")
+    sim.add_argument("--joints", choices=JOINT_MODES, default=None,
+                     help="rigid (ideal revolutes, the fast default) or compliant (the bond graph's "
+                          "TC1-TC3 and GTC couplings, Table 3; writes coupling_deformation.csv)")
     sim.set_defaults(func=_simulate)
 
     def study_options(p):
