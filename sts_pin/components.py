@@ -2,8 +2,9 @@
 
 A component has a unique ``name``, its ``state_labels``, the named signals it reads
 (``inputs``) and writes (``outputs``), and the signals that are plain copies of parts of its own
-state (``state_outputs``: local slices, readable by every component before anything is
-evaluated). It provides
+state (``state_outputs``: local slices, or constant matrices A giving the signal A·x of its own
+state x, e.g. the relative joint angles of the compliant links; readable by every component
+before anything is evaluated). It provides
 
 - ``evaluate(t, x, u) -> (dx, y)``: its state derivative and output signals from (t, its own
   state x, the input signals u by name);
@@ -59,6 +60,8 @@ class ComSource:
 
 class BodyComponent:
     """Model-V or model-A as a component: state (q, v), q̇ = v, v̇ = the model's acceleration.
+    Rigid: q are the three joint angles; compliant (a model with an ``angle_map`` D): q are the
+    twelve link coordinates and the joint-angle signals are D q, D v.
 
     ``inputs`` are passed to ``model.acceleration(q, v, *inputs)`` in order. ``torque_input``
     names the signal of the joint torque driving the body (model-A: the PID torque, or the
