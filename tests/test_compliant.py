@@ -196,3 +196,32 @@ def test_bad_input_exits_2_with_one_line_and_no_files(tmp_path, capsys, setting,
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and words in err, err
     assert not out.exists()
+
+
+def test_undamped_compliant_chain_conserves_energy(cbody):
+    """Passive links on undamped couplings and restraint: kinetic + gravitational + spring
+    energy stays constant (DESIGN.md §5)."""
+    from scipy.integrate import solve_ivp
+
+    from sts_pin.params import Coupling, RotationalRestraint
+
+    soft = Coupling((1e5, 2e5), (0.0, 0.0))
+    params = CouplingParameters(tc1=soft, tc2=soft, tc3=soft, ground=Coupling((3e5, 3e5), (0.0, 0.0)),
+                                ground_rotation=RotationalRestraint(2e3, 0.0))
+    cp = Couplings(cbody, params)
+
+    def rhs(t, x):
+        return np.concatenate([x[12:], cbody.aba(x[:12], x[12:], cp.generalized(x[:12], x[12:]))])
+
+    def energy(x):
+        _, delta = cp.forces(x[:12], x[12:])
+        return (cbody.energy(x[:12], x[12:]) + 0.5 * np.sum(cp.K * delta ** 2)
+                + 0.5 * cp.kr * x[2] ** 2)
+
+    rng = np.random.default_rng(4)
+    x0 = np.concatenate([cbody.from_rigid(Q_SEATED) + rng.normal(size=12) * 1e-4, rng.normal(size=12) * 0.1])
+    sol = solve_ivp(rhs, (0.0, 0.2), x0, method="DOP853", rtol=1e-10, atol=1e-12, dense_output=True)
+    e = np.array([energy(sol.sol(t)) for t in np.linspace(0.0, 0.2, 50)])
+    swing = np.ptp([cbody.energy(sol.sol(t)[:12], sol.sol(t)[12:]) for t in np.linspace(0.0, 0.2, 50)])
+    assert swing > 1e-2  # the energy does move between its forms
+    assert np.ptp(e) < 1e-6 * max(swing, 1.0)
