@@ -35,11 +35,11 @@ class Observer:
         if compliant:  # the models' own coordinates (12 positions, 12 rates)
             xv = X[system.layout.slices[mv.name]].T
             xa = X[system.layout.slices[ma.name]].T
+            half = xa.shape[1] // 2
             deformation = np.empty((n, 8))
         for k in range(n):
             comb[k] = system.trajectory(float(t[k]))[:2]
             if compliant:
-                half = xa.shape[1] // 2
                 ca, cva = xa[k, :half], xa[k, half:]
                 com_v[k] = mv.body.com(xv[k, :half])
                 c_a, J_a, _ = ma.body.com_jacobian(ca)

@@ -106,3 +106,16 @@ def test_summary_and_file(default_run, tmp_path):
     assert header.split(",") == JOINT_FORCE_COLUMNS
     tables = load_tables(out)
     np.testing.assert_allclose(tables.joint_forces["knee_fy"], default_run.joint_forces[:, 3], rtol=1e-9)
+
+
+def test_joint_reaction_figure_plots_the_file_and_skips_older_folders(default_run):
+    import dataclasses
+
+    from sts_pin.viz.plots import BUILDERS, PlotOptions
+
+    tables = default_run.tables()
+    fig = BUILDERS["joint_reactions"](tables, PlotOptions())
+    axes = [ax for ax in fig.axes if ax.get_lines()]
+    knee = axes[1].get_lines()[0].get_ydata()
+    np.testing.assert_allclose(knee, default_run.joint_forces[:, 3])
+    assert BUILDERS["joint_reactions"](dataclasses.replace(tables, joint_forces=None), PlotOptions()) is None
