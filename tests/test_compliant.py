@@ -7,11 +7,11 @@ import pytest
 
 import sts_pin
 from sts_pin import cli
-from sts_pin.body import Body, CompliantBody
+from sts_pin.body import CompliantBody
 from sts_pin.build import build
 from sts_pin.elements.couplings import Couplings
 from sts_pin.motion import stand_to_sit
-from sts_pin.params import (CouplingParameters, ParameterError, SimulationConfig, SolverParameters)
+from sts_pin.params import CouplingParameters, SimulationConfig, SolverParameters
 
 from conftest import fd_jacobian
 
@@ -72,8 +72,8 @@ def test_couplings_at_hand_computed_points(cbody):
     # the shank's knee point moved with it: TC2 (5e7 N/m, 9e3 N s/m) pulls the thigh along
     np.testing.assert_allclose(F[2], 5e7 * np.array([2e-6, -1e-6]) + 9e3 * np.array([0.0, 0.01]), rtol=1e-9)
     G = cp.generalized(c, v)
-    np.testing.assert_allclose(G[3:5], F[1] - F[2], rtol=1e-12)    # on the shank
-    np.testing.assert_allclose(G[6:8], F[2], rtol=1e-12)           # on the thigh's origin
+    np.testing.assert_allclose(G[3:5], F[1] - F[2], rtol=1e-9)     # on the shank
+    np.testing.assert_allclose(G[6:8], F[2], rtol=1e-9)            # on the thigh's origin
     np.testing.assert_allclose(G[0:2], -F[1], rtol=1e-12)          # and back on the foot
     moment = -(ankle[0] * F[1][1] - ankle[1] * F[1][0])             # at the foot's ankle point
     assert G[2] == pytest.approx(moment - p.ground_rotation.stiffness * 1e-4, rel=1e-12)

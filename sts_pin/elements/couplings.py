@@ -14,11 +14,28 @@ import numpy as np
 
 from ..params import CouplingParameters
 
-_UP, _LO = np.arange(1, 4), np.arange(3)
+_ROWS_X, _ROWS_Y = np.array([2, 4, 6]), np.array([3, 5, 7])  # (x, y) rows of TC1-TC3 in δ
+_ANGLES = np.array([2, 5, 8])  # angle coordinates of foot, shank, thigh (the lower links)
+
+
+def _incidence() -> np.ndarray:
+    """The constant part of δ (8 = 4 couplings × (x, y)) over the 12 coordinates."""
+    A = np.zeros((8, 12))
+    for k in range(4):
+        for axis in range(2):
+            A[2 * k + axis, 3 * k + axis] = -1.0
+            if k:
+                A[2 * k + axis, 3 * (k - 1) + axis] = 1.0
+    return A
 
 
 class Couplings:
-    """Forces, generalized forces and their partials of GTC and TC1-TC3 plus the restraint."""
+    """Forces, generalized forces and their partials of GTC and TC1-TC3 plus the restraint.
+
+    δ = A q + the lower links' distal offsets s = R(θ)(L, 0) (rows of TC1-TC3), with A constant;
+    δ̇ = A v + ω (∂s/∂θ); the generalized force is −Aᵀ F plus, on each lower link's angle, the
+    moment −s × F of its coupling force, plus the restraint on the foot's angle.
+    """
 
     def __init__(self, body, params: CouplingParameters):
         self.body = body
@@ -27,23 +44,35 @@ class Couplings:
         self.kr = float(params.ground_rotation.stiffness)
         self.br = float(params.ground_rotation.damping)
         self.lengths = body.lengths[:3]
+        self._A = _incidence()
+        self._k, self._b = self.K.ravel(), self.B.ravel()
+        self._KA = self._k[:, None] * self._A
+        self._BA = self._b[:, None] * self._A
+        self._kx, self._ky = self.K[1:, 0], self.K[1:, 1]
+        self._bx, self._by = self.B[1:, 0], self.B[1:, 1]
 
-    def _kinematics(self, q, v):
-        Q, V = q.reshape(4, 3), v.reshape(4, 3)
-        X, th, Xd, w = Q[:, :2], Q[:, 2], V[:, :2], V[:, 2]
-        s = self.lengths[:, None] * np.column_stack([np.cos(th[:3]), np.sin(th[:3])])
-        sp = np.column_stack([-s[:, 1], s[:, 0]])  # ∂s/∂θ
-        delta = -X.copy()
-        delta[1:] += X[:3] + s
-        rate = -Xd.copy()
-        rate[1:] += Xd[:3] + w[:3, None] * sp
-        return X, th, w, s, sp, delta, rate
+    def _state(self, q, v):
+        th, w = q[_ANGLES], v[_ANGLES]
+        sx, sy = self.lengths * np.cos(th), self.lengths * np.sin(th)
+        delta = self._A @ q
+        delta[_ROWS_X] += sx
+        delta[_ROWS_Y] += sy
+        rate = self._A @ v
+        rate[_ROWS_X] -= w * sy
+        rate[_ROWS_Y] += w * sx
+        return sx, sy, w, delta, self._k * delta + self._b * rate
+
+    def _generalized(self, q, v, sx, sy, F) -> np.ndarray:
+        G = -self._A.T @ F  # +F on the upper link's origin, −F on the lower link's point
+        G[_ANGLES] -= sx * F[_ROWS_Y] - sy * F[_ROWS_X]
+        G[2] -= self.kr * q[2] + self.br * v[2]
+        return G
 
     def forces(self, q, v) -> tuple[np.ndarray, np.ndarray]:
         """(F, δ): force of the lower link on the upper one (N) and deformation (m), 4×2 each,
         rows GTC, TC1, TC2, TC3."""
-        _, _, _, _, _, delta, rate = self._kinematics(q, v)
-        return self.K * delta + self.B * rate, delta
+        _, _, _, delta, F = self._state(q, v)
+        return F.reshape(4, 2), delta.reshape(4, 2)
 
     def ground_moment(self, q, v, force0) -> float:
         """Moment of the ground on the foot about the world origin (GTC), N m (z)."""
@@ -52,41 +81,25 @@ class Couplings:
 
     def generalized(self, q, v) -> np.ndarray:
         """Generalized force of the couplings and the restraint on the 12 coordinates."""
-        _, th, w, s, _, delta, rate = self._kinematics(q, v)
-        F = self.K * delta + self.B * rate
-        G = np.zeros((4, 3))
-        G[:, :2] = F
-        G[:3, :2] -= F[1:]
-        G[:3, 2] -= s[:, 0] * F[1:, 1] - s[:, 1] * F[1:, 0]
-        G[0, 2] -= self.kr * th[0] + self.br * w[0]
-        return G.ravel()
+        sx, sy, _, _, F = self._state(q, v)
+        return self._generalized(q, v, sx, sy, F)
 
     def partials(self, q, v) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(generalized force 12, ∂/∂q 12×12, ∂/∂v 12×12)."""
-        _, th, w, s, sp, delta, rate = self._kinematics(q, v)
-        K, B = self.K, self.B
-        F = K * delta + B * rate
-        k = np.arange(4)
-        dFq, dFv = np.zeros((4, 2, 4, 3)), np.zeros((4, 2, 4, 3))
-        for a in range(2):  # the two axes
-            dFq[k, a, k, a], dFv[k, a, k, a] = -K[:, a], -B[:, a]
-            dFq[_UP, a, _LO, a], dFv[_UP, a, _LO, a] = K[1:, a], B[1:, a]
-        dFq[_UP, :, _LO, 2] = K[1:] * sp - B[1:] * (w[:3, None] * s)
-        dFv[_UP, :, _LO, 2] = B[1:] * sp
+        sx, sy, w, _, F = self._state(q, v)
+        G = self._generalized(q, v, sx, sy, F)
+        dFq, dFv = self._KA.copy(), self._BA.copy()
+        dFq[_ROWS_X, _ANGLES] -= self._kx * sy + self._bx * w * sx
+        dFq[_ROWS_Y, _ANGLES] += self._ky * sx - self._by * w * sy
+        dFv[_ROWS_X, _ANGLES] -= self._bx * sy
+        dFv[_ROWS_Y, _ANGLES] += self._by * sx
         out = []
         for dF in (dFq, dFv):
-            dG = np.zeros((4, 3, 4, 3))
-            dG[:, :2] += dF
-            dG[:3, :2] -= dF[1:]
-            dG[:3, 2] -= s[:, 0, None, None] * dF[1:, 1] - s[:, 1, None, None] * dF[1:, 0]
+            dG = -self._A.T @ dF
+            dG[_ANGLES] -= sx[:, None] * dF[_ROWS_Y] - sy[:, None] * dF[_ROWS_X]
             out.append(dG)
         dGq, dGv = out
-        dGq[_LO, 2, _LO, 2] += np.sum(s * F[1:], axis=1)
-        dGq[0, 2, 0, 2] -= self.kr
-        dGv[0, 2, 0, 2] -= self.br
-        G = np.zeros((4, 3))
-        G[:, :2] = F
-        G[:3, :2] -= F[1:]
-        G[:3, 2] -= s[:, 0] * F[1:, 1] - s[:, 1] * F[1:, 0]
-        G[0, 2] -= self.kr * th[0] + self.br * w[0]
-        return G.ravel(), dGq.reshape(12, 12), dGv.reshape(12, 12)
+        dGq[_ANGLES, _ANGLES] += sx * F[_ROWS_X] + sy * F[_ROWS_Y]
+        dGq[2, 2] -= self.kr
+        dGv[2, 2] -= self.br
+        return G, dGq, dGv
