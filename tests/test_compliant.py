@@ -225,3 +225,28 @@ def test_undamped_compliant_chain_conserves_energy(cbody):
     swing = np.ptp([cbody.energy(sol.sol(t)[:12], sol.sol(t)[12:]) for t in np.linspace(0.0, 0.2, 50)])
     assert swing > 1e-2  # the energy does move between its forms
     assert np.ptp(e) < 1e-6 * max(swing, 1.0)
+
+
+def test_reported_forces_are_those_that_move_each_link(compliant_system):
+    """Newton on every link at a moving, seated state: F_below − F_above + m g (+ the seat on the
+    HAT) = m a_com, with the reported reaction forces and the model's own acceleration."""
+    system, init = compliant_system
+    ma = system.model_a
+    body = ma.body
+    rng = np.random.default_rng(7)
+    x = system.layout.slices["model_a"]
+    c = init.x[x][:12] + rng.normal(size=12) * 1e-6
+    v = rng.normal(size=12) * 0.2
+    tau = np.array([10.0, -20.0, 30.0])
+    a = ma.acceleration(c, v, tau)
+    forces, _, _ = ma.reactions(c, v)        # rows ankle, knee, hip, ground
+    below = np.vstack([forces[3], forces[:3]])               # on foot, shank, thigh, HAT
+    above = np.vstack([forces[:3], np.zeros(2)])
+    seat = np.zeros((4, 2))
+    seat[3, 1] = ma.seat_force(c, v)[0]
+    assert seat[3, 1] > 0.0
+    th, w, alpha = c[2::3], v[2::3], a[2::3]
+    r = body.com_x[:, None] * np.column_stack([np.cos(th), np.sin(th)])
+    a_com = a.reshape(4, 3)[:, :2] + alpha[:, None] * np.column_stack([-r[:, 1], r[:, 0]]) - (w ** 2)[:, None] * r
+    gravity = np.column_stack([np.zeros(4), -body.masses * 9.81])
+    np.testing.assert_allclose(below - above + gravity + seat, body.masses[:, None] * a_com, atol=1e-6)
