@@ -36,7 +36,7 @@ class Observer:
             xv = X[system.layout.slices[mv.name]].T
             xa = X[system.layout.slices[ma.name]].T
             half = xa.shape[1] // 2
-            deformation = np.empty((n, 8))
+            deformation, foot_tilt = np.empty((n, 8)), xa[:, 2].copy()  # foot_z: its absolute angle
         for k in range(n):
             comb[k] = system.trajectory(float(t[k]))[:2]
             if compliant:
@@ -76,7 +76,7 @@ class Observer:
                 "seat_force": seat_force, "grf": grf, "joint_forces": joint_forces, "cop_x": cop_x, "loaded": loaded,
                 "cushion_v": mv.cushion.fraction(qv), "cushion_a": ma.cushion.fraction(qa)}
         if compliant:
-            out["coupling_deformation"] = deformation
+            out["coupling_deformation"], out["foot_tilt"] = deformation, foot_tilt
         return out
 
     def at(self, t: float, x: np.ndarray) -> dict[str, np.ndarray]:

@@ -234,6 +234,7 @@ def label(system, init, sol, stats: dict, config) -> "Result":
     out = observer.series(sol.t, sol.y)
     out.pop("integral")
     out.pop("loaded")
+    out.pop("foot_tilt", None)
     result = Result(state_labels=list(system.layout.labels), states=sol.y.T,
                     muscles=record_muscles(system, sol.t, sol.y.T, out["tau_pid"]), **out)
     result.summary = build_summary(result, init, stats, config, observer, sol)

@@ -133,7 +133,8 @@ def peak_joint_reactions(an: Analysis, weight: float) -> dict:
 
 def max_coupling_deformation(an: Analysis) -> dict | None:
     """Compliant joints: per coupling (ankle TC1, knee TC2, hip TC3, ground GTC) the largest
-    |δ| (mm) and its time, and the largest of all; None in rigid mode."""
+    |δ| (mm) and its time, and |δ| at the static start; the largest of all; the foot's largest
+    tilt on its rotational ground restraint (deg, and its time); None in rigid mode."""
     from .tables import REACTION_POINTS
 
     if "coupling_deformation" not in an.out:
@@ -142,8 +143,11 @@ def max_coupling_deformation(an: Analysis) -> dict | None:
     for k, point in enumerate(REACTION_POINTS):
         d, t_d = an.peak(lambda o, k=k: 1e3 * np.hypot(o["coupling_deformation"][:, 2 * k],
                                                       o["coupling_deformation"][:, 2 * k + 1]))
-        out[point] = {"max_mm": d, "time": t_d}
+        start = an.out["coupling_deformation"][0, 2 * k:2 * k + 2]
+        out[point] = {"max_mm": d, "time": t_d, "start_mm": 1e3 * float(np.hypot(*start))}
     out["largest_mm"] = max(out[p]["max_mm"] for p in REACTION_POINTS)
+    tilt, t_tilt = an.peak(lambda o: np.degrees(np.abs(o["foot_tilt"])))
+    out["max_foot_tilt_deg"] = {"value": tilt, "time": t_tilt}
     return out
 
 

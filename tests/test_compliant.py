@@ -146,12 +146,19 @@ def test_compliant_agrees_with_rigid(compliant_run, default_run):
     weight = r.summary["peak_joint_reaction"]["body_weight_N"]
     assert np.abs(r.joint_forces - c.joint_forces).max() < 0.02 * weight
     assert c.summary["outcome"]["stood_up"], c.summary["outcome"]["reasons"]
+    # the centre of pressure from the GTC force and the restraint's moment: the rigid foot's
+    np.testing.assert_allclose(c.cop_x, r.cop_x, atol=0.01)
+    # the restraint holds the foot flat: a moment of ~200 N m tilts it by M / K
+    tilt = c.summary["max_coupling_deformation"]["max_foot_tilt_deg"]["value"]
+    moment = np.nanmax(np.abs(r.cop_x * r.grf[:, 1]))
+    assert tilt == pytest.approx(np.degrees(moment / 7.26e6), rel=0.05)
 
 
 def test_deformations_are_of_the_thesis_order(compliant_run):
     """§6.1: about 0.01 mm per 100 kg at 1e8 N/m. The largest load is ~1 body weight (59 kg)."""
     s = compliant_run.summary["max_coupling_deformation"]
     assert 1e-3 < s["largest_mm"] < 0.05
+    assert s["knee"]["start_mm"] == pytest.approx(1e3 * np.hypot(*compliant_run.coupling_deformation[0, 2:4]))
     d = compliant_run.coupling_deformation
     f = compliant_run.joint_forces
     K = np.array(CouplingParameters().stiffness_matrix())[[1, 2, 3, 0]].ravel()
