@@ -2,8 +2,9 @@
 
 A component has a unique ``name``, its ``state_labels``, the named signals it reads
 (``inputs``) and writes (``outputs``), and the signals that are plain copies of parts of its own
-state (``state_outputs``: local slices, readable by every component before anything is
-evaluated). It provides
+state (``state_outputs``: local slices, or constant matrices A giving the signal A·x of its own
+state x, e.g. the relative joint angles of the compliant links; readable by every component
+before anything is evaluated). It provides
 
 - ``evaluate(t, x, u) -> (dx, y)``: its state derivative and output signals from (t, its own
   state x, the input signals u by name);
@@ -59,12 +60,13 @@ class ComSource:
         return Partials()
 
 
-_Q, _V = slice(0, 3), slice(3, 6)
 _NO_OUTPUTS: dict = {}
 
 
 class BodyComponent:
     """Model-V or model-A as a component: state (q, v), q̇ = v, v̇ = the model's acceleration.
+    Rigid: q are the three joint angles; compliant (a model with an ``angle_map`` D): q are the
+    twelve link coordinates and the joint-angle signals are D q, D v.
 
     ``inputs`` are passed to ``model.acceleration(q, v, *inputs)`` in order. ``torque_input``
     names the signal of the joint torque driving the body (model-A: the PID torque, or the
@@ -82,31 +84,39 @@ class BodyComponent:
         self.inputs = tuple(inputs)
         self.torque_input = torque_input
         self.outputs = ()
-        self.state_outputs = {f"{self.name}.q": _Q, f"{self.name}.v": _V}
-        self._jac = np.zeros((6, 6))
-        self._jac[_Q, _V] = np.eye(3)
+        n = len(self.state_labels) // 2
+        self._q, self._v = slice(0, n), slice(n, 2 * n)
+        angle_map = getattr(model, "angle_map", None)
+        if angle_map is None:  # rigid: the state is (θ, ω) itself
+            self.state_outputs = {f"{self.name}.q": self._q, f"{self.name}.v": self._v}
+        else:  # compliant: the joint angles are a linear map of the link coordinates
+            zero = np.zeros_like(angle_map)
+            self.state_outputs = {f"{self.name}.q": np.hstack([angle_map, zero]),
+                                  f"{self.name}.v": np.hstack([zero, angle_map])}
+        self._jac = np.zeros((2 * n, 2 * n))
+        self._jac[self._q, self._v] = np.eye(n)
 
     def _args(self, t, u):
         args = [u[name] for name in self.inputs]
         return args + [t] if self.pass_time else args
 
     def evaluate(self, t, x, u):
-        v = x[_V]
-        acc = self.model.acceleration(x[_Q], v, *self._args(t, u))
+        v = x[self._v]
+        acc = self.model.acceleration(x[self._q], v, *self._args(t, u))
         return np.concatenate((v, acc)), _NO_OUTPUTS
 
     def output_signals(self, t, x, u):
         return _NO_OUTPUTS
 
     def partials(self, t, x, u) -> Partials:
-        q, v = x[_Q], x[_V]
+        q, v = x[self._q], x[self._v]
         parts = self.model.acceleration_partials(q, v, *self._args(t, u))
         jac = self._jac.copy()
-        jac[_V, _Q], jac[_V, _V] = parts[0], parts[1]
+        jac[self._v, self._q], jac[self._v, self._v] = parts[0], parts[1]
         out = Partials(dx_dx=jac)
         if self.torque_input is not None:
-            dtau = np.zeros((6, 3))
-            dtau[_V] = parts[2]
+            dtau = np.zeros((jac.shape[0], 3))
+            dtau[self._v] = parts[2]
             out.dx_du[self.torque_input] = dtau
         return out
 

@@ -10,7 +10,7 @@ import numpy as np
 
 from .outputs import OutputError, check_parent, replaced_dir
 from .params import JOINTS
-from .tables import FILES, Tables, write_csv
+from .tables import DEFORMATION_COLUMNS, FILES, JOINT_FORCE_COLUMNS, Tables, write_csv
 
 
 
@@ -50,6 +50,12 @@ class Result:
     cushion_v: np.ndarray
     """Cushion deformation of model-V as a fraction of its maximum, (N, 3)."""
     cushion_a: np.ndarray
+    joint_forces: np.ndarray | None = None
+    """Joint reaction forces, N × 8 in ``JOINT_FORCE_COLUMNS`` order (after ``time``): the force
+    of the link below on the link above at ankle, knee, hip and ground, world (x, y), N."""
+    coupling_deformation: np.ndarray | None = None
+    """Compliant joints only: deformation δ = p_lower − p_upper of TC1 (ankle), TC2 (knee),
+    TC3 (hip) and GTC (ground), N × 8 as (x, y) pairs, m; None in rigid mode."""
     tau_subject: np.ndarray | None = None
     """The subject's own joint torque (PID output, or the muscles' torque), N m."""
     tau_assist: np.ndarray | None = None
@@ -86,7 +92,25 @@ class Result:
             muscles = muscle_table(self.muscles, self.time)[1]
         assist = self.assist_table()[1] if self.baseline_subject is not None else None
         return Tables(angles=angles, torques=torques, com=com, summary=self.summary, muscles=muscles,
-                      assist=assist)
+                      assist=assist, joint_forces=self.joint_force_table()[1],
+                      coupling_deformation=self.deformation_table()[1])
+
+    def joint_force_table(self) -> tuple[list[str], dict[str, np.ndarray] | None]:
+        """``joint_forces.csv`` (see :mod:`sts_pin.tables`)."""
+        if self.joint_forces is None:
+            return JOINT_FORCE_COLUMNS, None
+        table = {"time": self.time}
+        table.update({c: self.joint_forces[:, i] for i, c in enumerate(JOINT_FORCE_COLUMNS[1:])})
+        return JOINT_FORCE_COLUMNS, table
+
+    def deformation_table(self) -> tuple[list[str], dict[str, np.ndarray] | None]:
+        """``coupling_deformation.csv`` (compliant joints; mm, see :mod:`sts_pin.tables`)."""
+        if self.coupling_deformation is None:
+            return DEFORMATION_COLUMNS, None
+        table = {"time": self.time}
+        table.update({c: 1e3 * self.coupling_deformation[:, i]
+                      for i, c in enumerate(DEFORMATION_COLUMNS[1:])})
+        return DEFORMATION_COLUMNS, table
 
     def state(self, label: str) -> np.ndarray:
         """One state's time series, by label (``result.state_labels`` lists them)."""
@@ -128,6 +152,10 @@ class Result:
                 if self.muscles is not None:
                     from .muscles.records import muscle_table
                     write_csv(tmp / "muscles.csv", *muscle_table(self.muscles, self.time))
+                if self.joint_forces is not None:
+                    write_csv(tmp / "joint_forces.csv", *self.joint_force_table())
+                if self.coupling_deformation is not None:
+                    write_csv(tmp / "coupling_deformation.csv", *self.deformation_table())
                 (tmp / "summary.json").write_text(json.dumps(summary_json(self.summary), indent=2) + "\n")
                 if "parameters" in self.summary:
                     (tmp / "scenario.toml").write_text(scenario_toml(self.summary))
@@ -206,6 +234,7 @@ def label(system, init, sol, stats: dict, config) -> "Result":
     out = observer.series(sol.t, sol.y)
     out.pop("integral")
     out.pop("loaded")
+    out.pop("foot_tilt", None)
     result = Result(state_labels=list(system.layout.labels), states=sol.y.T,
                     muscles=record_muscles(system, sol.t, sol.y.T, out["tau_pid"]), **out)
     result.summary = build_summary(result, init, stats, config, observer, sol)

@@ -115,6 +115,42 @@ def peak_torques(an: Analysis, key: str, subject_mass: float) -> dict:
     return out
 
 
+def peak_joint_reactions(an: Analysis, weight: float) -> dict:
+    """Per reaction point (ankle, knee, hip, ground) the peak magnitude of the force that the
+    link below exerts on the link above (N, in body weights of the modelled body, and its time),
+    and the peak vertical component."""
+    from .tables import REACTION_POINTS
+
+    out = {}
+    for k, point in enumerate(REACTION_POINTS):
+        mag, t_mag = an.peak(lambda o, k=k: np.hypot(o["joint_forces"][:, 2 * k], o["joint_forces"][:, 2 * k + 1]))
+        fy, t_fy = an.peak(lambda o, k=k: o["joint_forces"][:, 2 * k + 1])
+        out[point] = {"peak_N": mag, "peak_time": t_mag, "peak_body_weights": mag / weight,
+                      "peak_fy_N": fy, "peak_fy_time": t_fy}
+    out["body_weight_N"] = weight
+    return out
+
+
+def max_coupling_deformation(an: Analysis) -> dict | None:
+    """Compliant joints: per coupling (ankle TC1, knee TC2, hip TC3, ground GTC) the largest
+    |δ| (mm) and its time, and |δ| at the static start; the largest of all; the foot's largest
+    tilt on its rotational ground restraint (deg, and its time); None in rigid mode."""
+    from .tables import REACTION_POINTS
+
+    if "coupling_deformation" not in an.out:
+        return None
+    out = {}
+    for k, point in enumerate(REACTION_POINTS):
+        d, t_d = an.peak(lambda o, k=k: 1e3 * np.hypot(o["coupling_deformation"][:, 2 * k],
+                                                      o["coupling_deformation"][:, 2 * k + 1]))
+        start = an.out["coupling_deformation"][0, 2 * k:2 * k + 2]
+        out[point] = {"max_mm": d, "time": t_d, "start_mm": 1e3 * float(np.hypot(*start))}
+    out["largest_mm"] = max(out[p]["max_mm"] for p in REACTION_POINTS)
+    tilt, t_tilt = an.peak(lambda o: np.degrees(np.abs(o["foot_tilt"])))
+    out["max_foot_tilt_deg"] = {"value": tilt, "time": t_tilt}
+    return out
+
+
 def sit_to_stand_events(an: Analysis, seat_enabled: bool, motion: str = "sit-to-stand") -> dict:
     """Movement onset, seat-off and end of rise (stand-to-sit: seat contact and end of descent),
     peak COM velocities and peak trunk flexion.
@@ -272,13 +308,18 @@ def build_summary(r, init, stats, config: SimulationConfig, observer, sol) -> di
     legs = "one leg" if config.body.legs == 1 else "both legs lumped"
     summary = {
         "model": "HAT on %s of a %.2f m, %.1f kg subject (Table 1 masses are Dumas 2007 fractions); "
-                 "rigid joints, foot fixed at GTC" % (legs, config.body.stature, mass),
+                 "%s" % (legs, config.body.stature, mass,
+                         "rigid joints, foot fixed at GTC" if config.joints == "rigid" else
+                         "compliant joints (TC1-TC3, GTC, Table 3) and a rotational ground restraint"),
         "subject": describe(config),
         "convention": "x posterior, y up; angles relative about z, CCW positive; standing = ankle 90, "
                       "knee 0, hip 0 deg; positive torque = ankle dorsiflexion, knee extension, hip flexion",
         "peak_net_torque": peak_torques(an, "tau_net", mass),
         "peak_pid_torque": peak_torques(an, "tau_pid", mass),
         "subject_torque": subject_torque(an),
+        "peak_joint_reaction": peak_joint_reactions(an, system.model_a.body.total_mass * config.body.gravity),
+        "joints": config.joints,
+        "max_coupling_deformation": max_coupling_deformation(an),
         "max_tracking_error_deg": track,
         "max_com_tracking_error_m": com_err,
         "max_cushion_fraction": cushion,
