@@ -131,10 +131,15 @@ class System:
     def muscles(self):
         return self._by_name.get("muscles")
 
-    def _evaluate(self, t, x):
+    def _state_values(self, x) -> dict[str, np.ndarray]:
+        """The signals that are copies (or constant linear maps) of the state."""
         sig = {name: x[s] for name, s in self._state_items}
         for name, (s, A) in self._linear_items:
             sig[name] = A @ x[s]
+        return sig
+
+    def _evaluate(self, t, x):
+        sig = self._state_values(x)
         dx = np.empty(self.layout.size)
         for comp, s in self._order:
             d, y = comp.evaluate(t, x[s], sig)
@@ -148,7 +153,7 @@ class System:
 
     def signals(self, t: float, x: np.ndarray) -> dict[str, np.ndarray]:
         """Every named signal at (t, x), e.g. ``model_a.pid.torque``."""
-        sig = {name: x[s] for name, s in self._state_items}
+        sig = self._state_values(x)
         for out, s in self._outputs:
             sig.update(out(t, x[s], sig))
         return sig
