@@ -159,15 +159,20 @@ class Body:
         the foot's weight.
         """
         model, data = self.model, self.data
-        fext = pin.StdVec_Force()
-        for _ in range(model.njoints):
-            fext.append(pin.Force.Zero())
+        if not hasattr(self, "_fext"):  # external forces per joint, all zero but the seat's
+            self._fext = pin.StdVec_Force()
+            for _ in range(model.njoints):
+                self._fext.append(pin.Force.Zero())
+            self._hip_id = model.getJointId("hip")
+        fext, hip = self._fext, self._hip_id
         pin.forwardKinematics(model, data, q)  # rnea leaves oMi alone
         if seat_force:
-            hip = model.getJointId("hip")
-            p = data.oMi[hip].translation
-            f = np.array([0.0, seat_force, 0.0])
-            fext[hip] = data.oMi[hip].actInv(pin.Force(f, np.cross(p, f)))
+            px, _, pz = data.oMi[hip].translation
+            # the seat's (0, F, 0) at the hip joint centre p: its moment about the origin is p × f
+            f = pin.Force(np.array([0.0, seat_force, 0.0]), np.array([-pz * seat_force, 0.0, px * seat_force]))
+            fext[hip] = data.oMi[hip].actInv(f)
+        else:
+            fext[hip] = pin.Force.Zero()
         pin.rnea(model, data, q, v, a, fext)
         out = np.empty((4, 2))
         for row, jid in enumerate(self._joint_ids):

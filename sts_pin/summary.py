@@ -21,8 +21,8 @@ MOVING_SPEED = 0.02
 MAX_ANALYSIS_POINTS = 4000
 """Peaks and crossings are searched at the solver's steps, or at this many evenly spaced times
 of its dense output when it took more steps (explicit methods)."""
-_TIME_TOL = 1e-6  # s, crossing times
-_PEAK_TOL = 1e-5  # s, peak times
+_TIME_TOL = 1e-4  # s, crossing times (0.1 ms)
+_PEAK_TOL = 1e-4  # s, peak times (0.1 ms)
 
 
 class Analysis:
