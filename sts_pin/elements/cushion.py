@@ -62,7 +62,7 @@ class Cushion:
             return np.zeros(3)
         f, _ = self.shape(np.abs(d) / self.max_deformation)
         into = (d * omega >= 0.0) * self.damping  # R2 acts only while moving into the limit
-        return -(self.stiffness * np.sign(d) + into * omega) * f
+        return -self.stiffness * f * np.sign(d) - into * f * omega
 
     def torque_and_partials(self, theta: np.ndarray, omega: np.ndarray):
         """Cushion torque (N m) and its diagonal partials ∂τ/∂θ (N m/rad), ∂τ/∂ω (N m s/rad)."""
