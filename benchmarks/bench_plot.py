@@ -62,6 +62,8 @@ def main(argv=None) -> int:
                 t0 = time.process_time()
                 fig = build(tables, opts)
                 t1 = time.process_time()
+                if fig is None:  # an optional figure this run does not have (muscles, device)
+                    break
                 fig.savefig(io.BytesIO(), format="png", dpi=opts.dpi,
                             pil_kwargs={"compress_level": plots._PNG_COMPRESSION})
                 t2 = time.process_time()
@@ -70,7 +72,8 @@ def main(argv=None) -> int:
                 t3 = time.process_time()
                 for key, dt in (("build", t1 - t0), ("png", t2 - t1), ("svg", t3 - t2)):
                     times[key].append(dt)
-            rows.append({"figure": name, **{k: statistics.median(v) for k, v in times.items()}})
+            if times["build"]:
+                rows.append({"figure": name, **{k: statistics.median(v) for k, v in times.items()}})
 
     print(f"machine: {info['cpu']}, {info['cores']} cores ({info['usable_cores']} usable), {info['os']}")
     print(f"versions: python {info['python']}, numpy {info['numpy']}, scipy {info['scipy']}, "

@@ -499,14 +499,41 @@ def plot_all(source: Any, out_dir: str | PathLike | None = None, *, dpi: int = 1
     out = Path(out_dir)
     check_output_dir(out, SUFFIXES, protect)
     tables = _as_tables(source)
-    names: list[str] = []
     with replaced_dir(out) as tmp:
-        for name, build in BUILDERS.items():
-            fig = build(tables, opts)
-            if fig is not None:
-                _save(fig, tmp, name, opts.dpi)
-                names.append(name)
+        names = _draw_all(tables, opts, tmp)
     return [out / f"{n}{ext}" for n in names for ext in SUFFIXES]
+
+
+_JOB: tuple | None = None  # (tables, options, folder) of the figures being drawn, for the workers
+
+
+def _draw(name: str) -> str | None:
+    tables, opts, folder = _JOB
+    fig = BUILDERS[name](tables, opts)
+    if fig is None:
+        return None
+    _save(fig, folder, name, opts.dpi)
+    return name
+
+
+def _draw_all(tables: Tables, opts: PlotOptions, folder: Path) -> list[str]:
+    """Draw every registered figure into ``folder``; on several cores, in forked processes
+    (they inherit the loaded modules and the run's tables, so nothing is imported or pickled
+    again: drawing is most of ``sts-pin plot``'s time)."""
+    global _JOB
+    import multiprocessing
+    _JOB = (tables, opts, folder)
+    try:
+        workers = min(len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else 1, 4)
+        if workers > 1 and "fork" in multiprocessing.get_all_start_methods():
+            from concurrent.futures import ProcessPoolExecutor
+            with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork")) as pool:
+                drawn = list(pool.map(_draw, BUILDERS))
+        else:
+            drawn = [_draw(name) for name in BUILDERS]
+    finally:
+        _JOB = None
+    return [name for name in drawn if name is not None]
 
 
 def joint_reaction_figure(tables: Tables, opts: PlotOptions):
