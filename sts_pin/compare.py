@@ -198,20 +198,8 @@ def write_outputs(runs: list[dict], directory: Path) -> None:
 def check_compare_dir(directory: str, force: bool) -> Path:
     """The output folder of ``sts-pin compare``: new or empty, or (``--force``) an earlier one,
     replaced as a whole."""
-    from .outputs import OutputError, check_parent
-
-    d = Path(directory).expanduser().absolute()
-    if d.exists() and not d.is_dir():
-        raise OutputError(f"--out {directory}: exists and is not a folder")
-    if d.is_dir() and any(d.iterdir()):
-        if not force:
-            raise OutputError(f"--out {directory}: the folder exists and is not empty; use --force "
-                              f"to replace it")
-        if not (d / "table7.md").is_file():
-            raise OutputError(f"--out {directory}: not an sts-pin compare folder (no table7.md); "
-                              f"refusing to replace it, even with --force")
-    check_parent(d)
-    return d
+    from .outputs import check_run_folder
+    return check_run_folder(directory, force, "table7.md", "compare")
 
 
 def _compare(args) -> int:

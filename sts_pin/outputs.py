@@ -69,6 +69,29 @@ def check_output_dir(out: str | os.PathLike, suffixes: tuple[str, ...] = (),
                               "replaced as a whole: remove it or choose another folder")
 
 
+def check_run_folder(directory: str | os.PathLike, force: bool, marker: str, what: str,
+                     option: str = "--out") -> Path:
+    """A folder a command writes as a whole (checked before the work): absent or empty, or with
+    ``force`` an earlier folder of the same command, recognised by its ``marker`` file; never
+    anything else. Returns the absolute path."""
+    d = Path(directory).expanduser().absolute()
+    if d.exists() or d.is_symlink():
+        if not d.is_dir():
+            raise OutputError(f"{option} {directory}: exists and is not a folder")
+        if any(d.iterdir()):
+            if not force:
+                raise OutputError(f"{option} {directory}: the folder exists and is not empty; "
+                                  f"use --force to replace it")
+            if not (d / marker).is_file():
+                raise OutputError(f"{option} {directory}: not an sts-pin {what} folder (no "
+                                  f"{marker}); refusing to replace it, even with --force")
+    try:
+        check_parent(d)
+    except OutputError as exc:
+        raise OutputError(f"{option} {exc}") from None
+    return d
+
+
 def check_output_file(path: str | os.PathLike) -> None:
     """Refuse a file path that is a folder, lies under a file, or cannot be written."""
     path = Path(path)

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .outputs import OutputError, check_parent, replaced_dir
+from .outputs import OutputError, check_run_folder, replaced_dir
 from .params import JOINTS
 from .tables import DEFORMATION_COLUMNS, FILES, JOINT_FORCE_COLUMNS, Tables, write_csv
 
@@ -167,22 +167,7 @@ class Result:
 def check_output_dir(directory: str | Path, force: bool = False, option: str = "--out") -> Path:
     """``directory`` as a Path if a run may write there (checked before the run): it must not
     exist or be empty, or, with ``force``, be an earlier sts-pin output folder."""
-    d = Path(directory).expanduser().absolute()
-    if d.exists() or d.is_symlink():
-        if not d.is_dir():
-            raise OutputError(f"{option} {directory}: exists and is not a folder")
-        if any(d.iterdir()):
-            if not force:
-                raise OutputError(f"{option} {directory}: the folder exists and is not empty; "
-                                  f"use --force to replace it")
-            if not (d / "summary.json").is_file():
-                raise OutputError(f"{option} {directory}: not an sts-pin output folder (no "
-                                  f"summary.json); refusing to replace it, even with --force")
-    try:
-        check_parent(d)
-    except OutputError as exc:
-        raise OutputError(f"{option} {exc}") from None
-    return d
+    return check_run_folder(directory, force, "summary.json", "output", option)
 
 
 def scenario_toml(summary: dict) -> str:

@@ -438,24 +438,8 @@ def _plot_before_after(path: Path, before, tuned, base, best, note,
 def check_tune_dir(directory: str, force: bool) -> Path:
     """``--out`` of ``sts-pin tune``, checked before the search: absent or empty, or with
     ``force`` an earlier tune folder (one holding ``tune.json``)."""
-    from .outputs import OutputError, check_parent
-
-    d = Path(directory).expanduser().absolute()
-    if d.exists() or d.is_symlink():
-        if not d.is_dir():
-            raise OutputError(f"--out {directory}: exists and is not a folder")
-        if any(d.iterdir()):
-            if not force:
-                raise OutputError(f"--out {directory}: the folder exists and is not empty; "
-                                  f"use --force to replace it")
-            if not (d / "tune.json").is_file():
-                raise OutputError(f"--out {directory}: not an sts-pin tune folder (no tune.json); "
-                                  f"refusing to replace it, even with --force")
-    try:
-        check_parent(d)
-    except OutputError as exc:
-        raise OutputError(f"--out {exc}") from None
-    return d
+    from .outputs import check_run_folder
+    return check_run_folder(directory, force, "tune.json", "tune")
 
 
 def _run(args) -> int:
