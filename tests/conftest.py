@@ -31,3 +31,12 @@ def fd_jacobian(f, x, h=1e-6):
         e[j] = h
         cols.append((np.asarray(f(x + e)) - np.asarray(f(x - e))) / (2 * h))
     return np.stack(cols, axis=-1)
+
+
+def assert_jacobian_matches(system, t, x, h=1e-7, atol=2e-6):
+    """The system's analytic (chained) Jacobian at (t, x) against central finite differences of
+    its rhs, each row scaled by its largest entry + 1."""
+    J = system.jacobian(t, x)
+    J_fd = fd_jacobian(lambda y: system.rhs(t, y), x, h=h)
+    scale = np.abs(J_fd).max(axis=1, keepdims=True) + 1.0
+    np.testing.assert_allclose(J / scale, J_fd / scale, atol=atol)

@@ -10,7 +10,7 @@ from sts_pin.elements.assist import Assist, read_profile
 from sts_pin.params import AssistParameters, ParameterError, SimulationConfig
 from sts_pin.paramtree import set_path
 
-from conftest import fd_jacobian
+from conftest import assert_jacobian_matches, fd_jacobian
 
 
 def test_spring_torque_at_hand_computed_points():
@@ -73,10 +73,7 @@ def test_jacobian_with_a_device(tmp_path):
         system, init = sts_pin.build(config)
         x = init.x.copy()
         x[system.layout.slices["model_a"]] += np.array([0.01, 0.02, -0.01, 0.1, -0.2, 0.1])
-        J = system.jacobian(0.7, x)
-        J_fd = fd_jacobian(lambda y: system.rhs(0.7, y), x, h=1e-7)
-        scale = np.abs(J_fd).max(axis=1, keepdims=True) + 1.0
-        np.testing.assert_allclose(J / scale, J_fd / scale, atol=2e-6)
+        assert_jacobian_matches(system, 0.7, x)
         assert np.abs(system.rhs(0.0, init.x)).max() < 1e-8  # still a static start
 
 

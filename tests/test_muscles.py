@@ -19,7 +19,7 @@ from sts_pin.muscles.hill import HillMuscles
 from sts_pin.params import (JOINTS, MUSCLES, AlternateHillParameters, HillMuscleParameters,
                             ParameterError, SimulationConfig)
 
-from conftest import fd_jacobian
+from conftest import assert_jacobian_matches, fd_jacobian
 
 REFERENCE = Path(__file__).parent / "reference" / "muscle_geometry_check.csv"
 
@@ -340,10 +340,7 @@ def test_chained_jacobian_with_muscles_matches_finite_differences(model):
     own = lay.slices["muscles"]
     x[own] = x[own] * 1.05 + (0.03 if model == "hill" else 0.0)
     for t in (0.0, 1.3):
-        J = system.jacobian(t, x)
-        J_fd = fd_jacobian(lambda y: system.rhs(t, y), x, h=1e-7)
-        scale = np.abs(J_fd).max(axis=1, keepdims=True) + 1.0
-        np.testing.assert_allclose(J / scale, J_fd / scale, atol=2e-6)
+        assert_jacobian_matches(system, t, x)
 
 
 def test_muscle_labels_name_every_state():
@@ -508,10 +505,7 @@ def test_compliant_tendon_chained_jacobian_matches_finite_differences():
     own = lay.slices["muscles"]
     x[own] = x[own] * 1.05 + 0.02
     for t in (0.0, 1.3):
-        J = system.jacobian(t, x)
-        J_fd = fd_jacobian(lambda y: system.rhs(t, y), x, h=1e-7)
-        scale = np.abs(J_fd).max(axis=1, keepdims=True) + 1.0
-        np.testing.assert_allclose(J / scale, J_fd / scale, atol=2e-6)
+        assert_jacobian_matches(system, t, x)
 
 
 def test_compliant_tendons_destabilise_table6_pid_at_the_start():

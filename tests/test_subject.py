@@ -5,7 +5,7 @@ import pytest
 
 import sts_pin
 from sts_pin import cli
-from sts_pin.params import ParameterError, SimulationConfig
+from sts_pin.params import SimulationConfig
 from sts_pin.subject import scale_subject
 
 

@@ -5,7 +5,7 @@ import pytest
 import sts_pin
 from sts_pin.system import StateLayout
 
-from conftest import fd_jacobian
+from conftest import assert_jacobian_matches
 
 
 @pytest.fixture(scope="module")
@@ -86,10 +86,7 @@ def test_analytic_jacobian_matches_finite_differences(built, case):
     else:
         qv, qa, vv, va, t = CASES[case]
         x = _state(system, init, qv, qa, np.array(vv), np.array(va))
-    J = system.jacobian(t, x)
-    J_fd = fd_jacobian(lambda y: system.rhs(t, y), x, h=1e-7)
-    scale = np.abs(J_fd).max(axis=1, keepdims=True) + 1.0
-    np.testing.assert_allclose(J / scale, J_fd / scale, atol=2e-6)
+    assert_jacobian_matches(system, t, x)
     if case == "seat_plan_unloading":
         plan = system.model_v.seat_plan
         assert plan.target(t)[1] > 0 and plan.target(t)[2] == 1.0  # hip target rising, PD on
