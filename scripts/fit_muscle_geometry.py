@@ -40,13 +40,15 @@ SIGN = {"ankle": -1.0, "knee": 1.0, "hip": -1.0}
 OFFSET = {"ankle": math.pi / 2, "knee": 0.0, "hip": 0.0}
 """coordinate = SIGN·(θ − OFFSET): ankle_angle_r = 90° − θ_ankle, knee_angle_r = θ_knee,
 hip_flexion_r = −θ_hip."""
-RANGE_DEG = {"ankle": (60.0, 110.0), "knee": (-120.0, 0.0), "hip": (-10.0, 120.0)}
-"""Fit ranges of the thesis angles (inside the .osim coordinate ranges; the default motion
-stays well inside them)."""
+RANGE_DEG = {"ankle": (60.0, 110.0), "knee": (-120.0, 0.0), "hip": (-10.0, 130.0)}
+"""Fit ranges of the thesis angles. The .osim's hip_flexion_r range ends at 120 deg; the fit goes
+on to 130 deg (the coordinates are unclamped, so OpenSim computes the paths and wraps there)
+because a seated posture with the trunk leaning forward reaches 123 deg (examples/feasible.json).
+Human passive hip flexion reaches 120-140 deg."""
 CENTRE = {j: math.radians(sum(r) / 2) for j, r in RANGE_DEG.items()}
 MUSCLES = ("glut_max2", "psoas", "semimem", "rect_fem", "bifemsh", "vas_int", "med_gas",
            "soleus", "tib_ant")
-DEGREE = {1: 6, 2: 7}
+DEGREE = {1: 8, 2: 7}
 MOMENT_ARM_WEIGHT = 0.1
 """Total polynomial degree by the number of joints spanned."""
 
@@ -61,6 +63,9 @@ class OpenSimLeg:
 
         self.osim = opensim
         self.model = opensim.Model(str(path))
+        coords = self.model.getCoordinateSet()
+        for k in range(coords.getSize()):       # let the fit reach beyond the .osim's ranges
+            coords.get(k).setDefaultClamped(False)
         self.state = self.model.initSystem()
         self.coords = {j: self.model.getCoordinateSet().get(COORD[j]) for j in JOINTS}
         self.muscles = {m: self.model.getMuscles().get(f"{m}_r") for m in MUSCLES}

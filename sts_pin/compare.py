@@ -186,10 +186,15 @@ def write_outputs(runs: list[dict], directory: Path) -> None:
     for r in runs:
         if r["result"] is None or r["model"] != "hill":
             continue
-        short = r["result"].summary["muscles"]["shortfall"]
-        parts = [f"{j} up to {short[j]['peak_N_m']:.1f} N m at {short[j]['peak_time']:.2f} s"
+        mus = r["result"].summary["muscles"]
+        short = mus["shortfall"]
+        parts = [f"{j} up to {short[j]['peak_N_m']:+.1f} N m at {short[j]['peak_time']:.2f} s "
+                 f"(" + ", ".join(f"{a:.2f}-{b:.2f} s" for a, b in short[j]["intervals"]) + ")"
                  for j in JOINTS if short[j]["intervals"]]
-        lines += ["", f"{r['motion']} / hill shortfalls: " + ("; ".join(parts) if parts else "none")]
+        how = ("supplied by the reserve actuators, so its net torques include them"
+               if mus.get("reserve_actuators") else "not supplied (no reserve actuators)")
+        lines += ["", f"{r['motion']} / hill: demand the nine muscles could not give, {how}: "
+                  + ("; ".join(parts) if parts else "none")]
     (directory / "table7.md").write_text("\n".join(lines) + "\n")
     from .viz.muscle_plots import plot_torque_profiles
     plot_torque_profiles(runs, directory / "figures")

@@ -456,6 +456,12 @@ class HillMuscleParameters:
     regularisation: float = 1e-3
     """ε of the excitation rule min |τ(e) − τ_demand|² + ε |e|² (N m)², per unit excitation².
     Small: the rule is then the least sum of squared excitations meeting the demand."""
+    reserve_actuators: bool = True
+    """One ideal torque actuator per joint that supplies the demanded torque the muscles cannot
+    (OpenSim's reserve actuators), N m: its torque is the rule's shortfall b − G e, recorded as
+    ``<joint>_reserve`` in muscles.csv and in ``summary.json["muscles"]["reserve"]``, and any use
+    above 0.5 N m is a warning of the run. false: the muscles alone drive the joints, and a
+    demand beyond them makes the body fall (the default motion's ankle, docs/MUSCLES.md)."""
 
     def __post_init__(self) -> None:
         p = "model_a.muscles"
@@ -483,6 +489,8 @@ class HillMuscleParameters:
             _positive(f"{p}.{field_name}", getattr(self, field_name))
         _non_negative(f"{p}.fiber_damping", self.fiber_damping)
         _non_negative(f"{p}.passive_force_scale", self.passive_force_scale)
+        if not isinstance(self.reserve_actuators, bool):
+            raise ParameterError(f"{p}.reserve_actuators must be true or false, got {self.reserve_actuators!r}")
 
 
 @dataclass(frozen=True)

@@ -322,23 +322,85 @@ def test_hill_run_start_is_static_and_signals_stay_in_range(hill_rise):
     assert np.abs(rec["shortfall"]).max() < 0.5
 
 
-def test_default_motion_with_nine_muscles_fails_for_want_of_dorsiflexors():
+@pytest.fixture(scope="module")
+def hill_run():
+    """The whole default 4 s run with the nine muscles (reserve actuators on, the default)."""
+    return sts_pin.simulate(SimulationConfig(muscles="hill"))
+
+
+def test_hill_default_run_tracks_with_reserves_that_report_the_shortfall(hill_run):
+    s = hill_run.summary
+    assert s["outcome"]["completed"] and s["max_com_tracking_error_m"] < 0.02
+    assert s["initial"]["static_residual"] < 1e-4
+    rec = hill_run.muscles
+    assert rec["activation"].min() >= -1e-9 and rec["activation"].max() <= 1.0 + 1e-9
+    assert rec["excitation"].min() >= 0.0 and rec["excitation"].max() <= 1.0
+    assert np.all(rec["force"] <= rec["capacity"] + 1e-9)
+    # a tendon force is >= 0 but for De Groote's fibre damping β_d ṽ F_max cos α, which pushes a
+    # little while a muscle at zero activation shortens (ṽ < 0)
+    p = HillMuscleParameters()
+    fmax, lopt = np.array(p.max_isometric_force), np.array(p.optimal_fiber_length)
+    vn = rec["fibre_velocity"] / (p.max_contraction_velocity * lopt)
+    assert np.all(rec["force"] >= p.fiber_damping * fmax * np.minimum(vn, 0.0) - 1e-9)
+    assert rec["force"].min() > -1e-3 * fmax.max()
+    # the joints get the muscles' torque plus the reserves', which supply exactly the shortfall
+    np.testing.assert_array_equal(rec["reserve"], rec["shortfall"])
+    damping = np.array(SimulationConfig().model_a.physiological_damping)
+    np.testing.assert_allclose(rec["torque"] + rec["reserve"],
+                               hill_run.tau_net + hill_run.rates_a * damping, atol=1e-6)
+    # tib_ant cannot hold the seat-off with the COM behind the ankle (docs/MUSCLES.md): the
+    # ankle reserve is used from about 0.77 s, reported in summary.json and as a warning
+    ankle = s["muscles"]["reserve"]["ankle"]
+    assert 0.6 < ankle["intervals"][0][0] < 0.9 and ankle["peak_N_m"] > 50.0
+    assert any("reserve actuators supplied" in w for w in s["outcome"]["warnings"])
+
+
+def test_default_motion_with_nine_muscles_alone_fails_for_want_of_dorsiflexors():
     """Seat-off with the COM far behind the ankle asks more dorsiflexion than tib_ant gives
-    (DESIGN.md §2): the run must fail with the cushion error, not pass silently."""
+    (DESIGN.md §2): without reserves the run must fail with the cushion error, not pass."""
+    cfg = SimulationConfig(muscles="hill")
+    cfg = cfg.replace(model_a=dataclasses.replace(
+        cfg.model_a, muscles=dataclasses.replace(cfg.model_a.muscles, reserve_actuators=False)))
     with pytest.raises(sts_pin.SimulationError, match="ankle cushion") as err:
-        sts_pin.simulate(SimulationConfig(muscles="hill"))
+        sts_pin.simulate(cfg)
     assert re.search(r"fell short of the PID's ankle demand from t = 0\.[6-9]\d s", str(err.value))
 
 
-@pytest.mark.parametrize("model", ["hill", "alternate-hill"])
+@pytest.mark.parametrize("reserves", [True, False])
+def test_reserve_torque_is_the_shortfall_at_a_state(reserves):
+    """τ = Rᵀ F + (b − G e) = τ_d + G (a − e) with reserves; Rᵀ F without (hand-assembled)."""
+    mus = HillMuscles(HillMuscleParameters(reserve_actuators=reserves))
+    q, v = np.radians([95.0, -40.0, 70.0]), np.array([0.3, 1.2, -0.8])
+    demand = np.array([400.0, 150.0, -60.0])        # the ankle's dorsiflexion is beyond tib_ant
+    a = np.linspace(0.1, 0.9, 9)
+    tau = mus.evaluate(0.0, a, {"model_a.q": q, "model_a.v": v, "model_a.pid.torque": demand})[1]["muscles.torque"]
+    m = mus.mechanics(q, v)
+    G, b = mus.allocation_problem(m, demand)
+    e = mus.rule.solve(G, b)[0]
+    own = m["R"].T @ (m["active"] * a + m["passive"])
+    if reserves:
+        np.testing.assert_allclose(tau, own + (b - G @ e), rtol=1e-12)
+        np.testing.assert_allclose(tau, demand + G @ (a - e), rtol=1e-9)
+        assert (b - G @ e)[0] > 200.0
+    else:
+        np.testing.assert_allclose(tau, own, rtol=1e-12)
+    out = mus.output_signals(0.0, a, {"model_a.q": q, "model_a.v": v, "model_a.pid.torque": demand})
+    np.testing.assert_allclose(out["muscles.torque"], tau, rtol=1e-12)
+
+
+@pytest.mark.parametrize("model", ["hill", "hill-no-reserves", "alternate-hill"])
 def test_chained_jacobian_with_muscles_matches_finite_differences(model):
-    system, init = sts_pin.build(SimulationConfig(muscles=model))
+    cfg = SimulationConfig(muscles=model.replace("-no-reserves", ""))
+    if model.endswith("no-reserves"):
+        cfg = cfg.replace(model_a=dataclasses.replace(
+            cfg.model_a, muscles=dataclasses.replace(cfg.model_a.muscles, reserve_actuators=False)))
+    system, init = sts_pin.build(cfg)
     x = init.x.copy()
     lay = system.layout
     x[lay.slices["model_a"]] += np.array([0.02, -0.03, 0.04, 0.3, -0.5, 0.6])
     x[lay.slices["model_v"]] += np.array([0.01, 0.02, -0.01, 0.2, 0.4, -0.3])
     own = lay.slices["muscles"]
-    x[own] = x[own] * 1.05 + (0.03 if model == "hill" else 0.0)
+    x[own] = x[own] * 1.05 + (0.03 if model.startswith("hill") else 0.0)
     for t in (0.0, 1.3):
         assert_jacobian_matches(system, t, x)
 
@@ -411,6 +473,8 @@ def test_cli_writes_muscles_csv(tmp_path):
     for m in MUSCLES:
         for kind in ("excitation", "activation", "fibre_length", "fibre_velocity", "force"):
             assert f"{m}_{kind}" in cols
+    for j in JOINTS:
+        assert f"{j}_shortfall" in cols and f"{j}_reserve" in cols
     summary = json.loads((out / "summary.json").read_text())
     assert set(summary["muscles"]["per_muscle"]) == set(MUSCLES)
     assert "peak_activation" in summary["muscles"]["per_muscle"]["vas_int"]

@@ -80,13 +80,19 @@ class CompliantHillMuscles(HillMuscles):
         m = self.fibre(u[_Q], a, ft)
         R = m["R"]
         A, P = self.capacity(m)
-        e = self.rule.solve(R.T * A, u[_DEMAND] - R.T @ P)[0]
+        G, b = R.T * A, u[_DEMAND] - R.T @ P
+        e = self.rule.solve(G, b)[0]
         vmt = -(R @ u[_V])
         dft = self.k_t * m["shifted"] / self.slack * (vmt - self.vscale * m["vn"] / m["cos"])
         rate = curves.activation_rate_value(e, a, *self._act)
-        return np.concatenate([rate, dft]), {"muscles.torque": R.T @ (self.fmax * ft)}
+        tau = R.T @ (self.fmax * ft)
+        if self.reserves:
+            tau = tau + (b - G @ e)
+        return np.concatenate([rate, dft]), {"muscles.torque": tau}
 
     def output_signals(self, t, x, u):
+        if self.reserves:   # the reserve needs the rule at this state
+            return self.evaluate(t, x, u)[1]
         L, R = self.geometry.length_and_moment_arms(u[_Q])
         return {"muscles.torque": R.T @ (self.fmax * x[self._f])}
 
@@ -147,12 +153,17 @@ class CompliantHillMuscles(HillMuscles):
         F = self.fmax * ft
         dtau_dq = np.einsum("kij,i->jk", dRk, F)
         dy_dx = np.hstack([np.zeros((3, n)), R.T * self.fmax])
+        dy_du = {_Q: dtau_dq}
+        if self.reserves:   # directions of dG, db, de: θ (3), then f̃_T (n)
+            dres, dres_dd = self.reserve_partials(G, e, dG, db, de, de_dd)
+            dy_dx = dy_dx + np.hstack([np.zeros((3, n)), dres[:, 3:]])
+            dy_du = {_Q: dtau_dq + dres[:, :3], _DEMAND: dres_dd}
         return Partials(
             dx_dx=jac,
             dx_du={_DEMAND: top(de_dd), _Q: top(de[:, :3]) + np.vstack([np.zeros((n, 3)), dft_dq]),
                    _V: np.vstack([np.zeros((n, 3)), dft_dw])},
             dy_dx={"muscles.torque": dy_dx},
-            dy_du={"muscles.torque": {_Q: dtau_dq}})
+            dy_du={"muscles.torque": dy_du})
 
     # -- start and records -------------------------------------------------------------------------
     def initial_state(self, q, v, demand) -> np.ndarray:
@@ -184,5 +195,6 @@ class CompliantHillMuscles(HillMuscles):
         capacity = k * (m["fl"] * m["fv"] + self.passive_scale * m["fpe"] + beta * m["vn"])
         return {"excitation": e, "activation": a, "fibre_length": m["lm"],
                 "fibre_velocity": m["vn"] * self.vscale, "force": F, "torque": R.T @ F,
-                "shortfall": b - G @ e, "capacity": capacity, "normalised_fibre_length": m["ln"],
+                "shortfall": b - G @ e, "reserve": b - G @ e if self.reserves else np.zeros(3),
+                "capacity": capacity, "normalised_fibre_length": m["ln"],
                 "tendon_length": m["lt"]}

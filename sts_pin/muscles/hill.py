@@ -8,6 +8,11 @@ l_M = √(h² + (L − l_s)²), cos α = (L − l_s)/l_M, fibre velocity v_M = c
 dL/dt = −R(q)·ω. Tendon force F = F_max cos α (a f_L(l̃_M) f_V(ṽ_M) + f_PE(l̃_M) + β_d ṽ_M),
 l̃_M = l_M/l_opt, ṽ_M = v_M/(v_max l_opt).
 
+Reserve actuators (``reserve_actuators``, on by default, as OpenSim's reserves): one ideal torque
+actuator per joint supplies what the rule's excitations cannot, b − G e (the shortfall), so the
+joint receives R(q)ᵀF + (b − G e) = τ_d + G (a − e): the demand, less the activation lag. The
+reserve torque is recorded and reported, never hidden.
+
 Every muscle is a component state ``muscles.activation[<name>]``; the muscles' partials feed the
 system's chained Jacobian.
 """
@@ -57,6 +62,8 @@ class HillMuscles:
         self._pe_shift = -self.passive_scale * curves._PE_OFFSET / curves._PE_DENOM
         self.rule = ExcitationRule(n, p.regularisation)
         self._act = (p.activation_time_constant, p.deactivation_time_constant, p.activation_smoothing)
+        self.reserves = p.reserve_actuators
+        self._eye3 = np.eye(3)
 
     # -- mechanics ------------------------------------------------------------------------
     def mechanics(self, q, v, derivative: bool = True):
@@ -127,13 +134,26 @@ class HillMuscles:
         passive = k * (self._pe_scale * np.exp(self._pe_rate * ln) + self._pe_shift
                        + self.params.fiber_damping * vn)
         RT = R.T
-        e = self.rule.solve(RT * active, u[_DEMAND] - RT @ passive)[0]
+        G, b = RT * active, u[_DEMAND] - RT @ passive
+        e = self.rule.solve(G, b)[0]
         rate = curves.activation_rate_value(e, a, *self._act)
-        return rate, {"muscles.torque": RT @ (active * a + passive)}
+        tau = RT @ (active * a + passive)
+        if self.reserves:
+            tau = tau + (b - G @ e)
+        return rate, {"muscles.torque": tau}
 
     def output_signals(self, t, a, u):
         m = self.mechanics(u[_Q], u[_V], derivative=False)
-        return {"muscles.torque": m["R"].T @ self.forces(a, m)}
+        tau = m["R"].T @ self.forces(a, m)
+        if self.reserves:
+            G, b = self.allocation_problem(m, u[_DEMAND])
+            tau = tau + (b - G @ self.rule.solve(G, b)[0])
+        return {"muscles.torque": tau}
+
+    def reserve_partials(self, G, e, dG, db, de, de_dd):
+        """Partials of the reserve torque b − G e along the directions of (dG, db, de), 3 × P,
+        and with respect to the demand τ_d, 3 × 3."""
+        return (db - dG @ e).T - G @ de, self._eye3 - G @ de_dd
 
     def partials(self, t, a, u) -> Partials:
         q, v, demand = u[_Q], u[_V], u[_DEMAND]
@@ -158,12 +178,16 @@ class HillMuscles:
         F = self.forces(a, m)
         dF = dA * a[:, None] + dP                                     # n × 6
         dtau = np.einsum("pij,i->jp", dRk, F) + R.T @ dF              # 3 × 6
+        dy_du = {_Q: dtau[:, :3], _V: dtau[:, 3:]}
+        if self.reserves:
+            dres, dres_dd = self.reserve_partials(G, e, dG, db, de, de_dd)
+            dy_du = {_Q: dtau[:, :3] + dres[:, :3], _V: dtau[:, 3:] + dres[:, 3:], _DEMAND: dres_dd}
         return Partials(
             dx_dx=np.diag(ra_a),
             dx_du={_DEMAND: ra_e[:, None] * de_dd, _Q: ra_e[:, None] * de[:, :3],
                    _V: ra_e[:, None] * de[:, 3:]},
             dy_dx={"muscles.torque": R.T * active},
-            dy_du={"muscles.torque": {_Q: dtau[:, :3], _V: dtau[:, 3:]}})
+            dy_du={"muscles.torque": dy_du})
 
     # -- start and records -------------------------------------------------------------------
     def check_posture(self, q) -> None:
@@ -209,8 +233,10 @@ class HillMuscles:
         G, b = self.allocation_problem(m, demand)
         e = self.rule.solve(G, b)[0]
         F = self.forces(a, m)
+        short = b - G @ e
         return {"excitation": e, "activation": a, "fibre_length": m["lm"], "fibre_velocity": m["vm"],
-                "force": F, "torque": m["R"].T @ F, "shortfall": b - G @ e,
+                "force": F, "torque": m["R"].T @ F, "shortfall": short,
+                "reserve": short if self.reserves else np.zeros(3),
                 "capacity": m["active"] + m["passive"], "normalised_fibre_length": m["ln"]}
 
 

@@ -14,7 +14,8 @@ ALTERNATE_COLUMNS = ("contractile_effort", "ce_velocity", "series_force", "paral
 (N), contractile-element velocity p22/m (m/s), series force q25/c_s, parallel force q31/c_p,
 total force (N), GTO force q27/c_gto, spindle force q42/c_sr, spindle stretch q40/c_sp (N)."""
 SHORTFALL_TOLERANCE = 0.5
-"""A torque demand missed by more than this (N m) counts as a shortfall."""
+"""A torque demand missed by more than this (N m) counts as a shortfall (and a reserve actuator
+giving more than this counts as used)."""
 
 
 def record_muscles(system, time: np.ndarray, states: np.ndarray, tau_pid: np.ndarray) -> dict | None:
@@ -29,6 +30,7 @@ def record_muscles(system, time: np.ndarray, states: np.ndarray, tau_pid: np.nda
     out = {key: np.array([r[key] for r in rows]) for key in rows[0]}
     out["model"] = mus.model
     out["names"] = tuple(mus.names)
+    out["reserves"] = bool(getattr(mus, "reserves", False))
     geometry = getattr(mus, "geometry", None)
     if geometry is not None:          # the joint ranges the lengths were fitted over
         lo, hi = geometry.range[:, 0], geometry.range[:, 1]
@@ -46,10 +48,11 @@ def muscle_table(rec: dict, time: np.ndarray) -> tuple[list[str], dict[str, np.n
             columns.append(col)
             table[col] = rec[kind][:, i]
     if rec["model"] == "hill":
-        for j, joint in enumerate(JOINTS):
-            col = f"{joint}_shortfall"
-            columns.append(col)
-            table[col] = rec["shortfall"][:, j]
+        for kind in ("shortfall", "reserve"):
+            for j, joint in enumerate(JOINTS):
+                col = f"{joint}_{kind}"
+                columns.append(col)
+                table[col] = rec[kind][:, j]
     return columns, table
 
 
@@ -76,6 +79,11 @@ def muscle_summary(rec: dict | None, time: np.ndarray) -> dict | None:
         out["per_muscle"][name] = entry
     if rec["model"] == "hill":
         out["shortfall"] = shortfalls(rec["shortfall"], time)
+        out["reserve_actuators"] = rec["reserves"]
+        if out["reserve_actuators"]:
+            out["reserve"] = shortfalls(rec["reserve"], time)
+            out["reserve"]["note"] = ("torque of the ideal reserve actuator at each joint, which "
+                                      "supplies the shortfall (same sign convention), N m")
     if "outside_fit" in rec:
         out["outside_geometry_fit"] = {
             joint: intervals(time, rec["outside_fit"][:, j]) for j, joint in enumerate(JOINTS)}
@@ -84,6 +92,23 @@ def muscle_summary(rec: dict | None, time: np.ndarray) -> dict | None:
             "fitted over (sts_pin/data; OpenSim's own coordinate range ends at hip 120 deg): "
             "lengths and moment arms there are polynomial extrapolations")
     return out
+
+
+def reserve_warning(muscles: dict | None) -> str | None:
+    """One line naming each joint whose reserve actuator was used, with its peak and intervals."""
+    reserve = (muscles or {}).get("reserve")
+    if not reserve:
+        return None
+    used = []
+    for joint in JOINTS:
+        r = reserve[joint]
+        if r["intervals"]:
+            spans = ", ".join(f"{a:.2f}-{b:.2f} s" for a, b in r["intervals"])
+            used.append(f"{joint} up to {r['peak_N_m']:+.0f} N m at {r['peak_time']:.2f} s ({spans})")
+    if not used:
+        return None
+    return ("the muscles fell short of the PID demand and the reserve actuators supplied the rest: "
+            + "; ".join(used) + " (model_a.muscles.reserve_actuators)")
 
 
 def shortfalls(short: np.ndarray, time: np.ndarray) -> dict:
