@@ -391,6 +391,12 @@ MUSCLE_MODELS = ("none", "alternate-hill", "hill")
 JOINT_MODES = ("rigid", "compliant")
 
 
+PER_MUSCLE_FIELDS = ("max_isometric_force", "optimal_fiber_length", "tendon_slack_length",
+                     "pennation_angle_at_optimal")
+"""Per-muscle tuples of :class:`HillMuscleParameters`: one value per ``names`` entry, or nine
+(one per muscle of :data:`MUSCLES`, e.g. the defaults) from which a subset's are picked."""
+
+
 def _per_muscle(name: str, names: tuple, values: tuple, check) -> None:
     if len(values) != len(names):
         raise ParameterError(f"{name} needs {len(names)} values ({', '.join(names)}), got {len(values)}")
@@ -405,7 +411,7 @@ class HillMuscleParameters:
     ``tendon`` chooses rigid tendons (each at its slack length) or compliant ones (normalised
     tendon force as a state; De Groote 2016's tendon curve).
 
-    Per-muscle tuples follow ``names``. Defaults are ``squatToStand_3dof9musc.osim``'s
+    Per-muscle tuples follow ``names`` (or give all nine, from which ``names``' are picked). Defaults are ``squatToStand_3dof9musc.osim``'s
     published values (Moco's squat-to-stand example). That model, like Table 1, is one leg
     carrying the whole trunk, and its forces are already twice Rajagopal et al. 2016's
     (vas_int 2 × 4797 N, soleus 2 × 3962 N): its authors doubled them "to model both legs as
@@ -431,6 +437,9 @@ class HillMuscleParameters:
     """α_0 per muscle at l_opt, rad (.osim ``pennation_angle_at_optimal``)."""
     force_scale: float = 1.0
     """Multiplier of every F_max, dimensionless (1: the .osim's forces, already doubled)."""
+    geometry_scale: float = 1.0
+    """Multiplier of the fitted musculotendon lengths and moment arms, dimensionless (1: the
+    .osim's leg, taken as the thesis's 1.72 m subject; a scaled subject's k_L = H / H₀)."""
     tendon: str = "rigid"
     """``rigid`` (fibre length from the joint angles) or ``compliant`` (normalised tendon force
     as a state, ``muscles.tendon_force[<name>]``; sts_pin/muscles/compliant.py)."""
@@ -472,6 +481,11 @@ class HillMuscleParameters:
                 raise ParameterError(f"{p}.names[{k}]: unknown muscle {name!r}; known: {', '.join(MUSCLES)}")
         if len(set(self.names)) != len(self.names):
             raise ParameterError(f"{p}.names: a muscle is listed twice")
+        if len(self.names) != len(MUSCLES):   # nine values (e.g. the defaults) for a subset: pick
+            for field_name in PER_MUSCLE_FIELDS:
+                values = getattr(self, field_name)
+                if isinstance(values, tuple) and len(values) == len(MUSCLES):
+                    object.__setattr__(self, field_name, tuple(values[MUSCLES.index(m)] for m in self.names))
         _per_muscle(f"{p}.max_isometric_force", self.names, self.max_isometric_force, _positive)
         _per_muscle(f"{p}.optimal_fiber_length", self.names, self.optimal_fiber_length, _positive)
         _per_muscle(f"{p}.tendon_slack_length", self.names, self.tendon_slack_length, _positive)
@@ -481,6 +495,7 @@ class HillMuscleParameters:
                 raise ParameterError(f"{name} must be in [0, pi/2) rad, got {value!r}")
         _per_muscle(f"{p}.pennation_angle_at_optimal", self.names, self.pennation_angle_at_optimal, pennation)
         _positive(f"{p}.force_scale", self.force_scale)
+        _in_range(f"{p}.geometry_scale", self.geometry_scale, 0.5, 1.5)
         if self.tendon not in ("rigid", "compliant"):
             raise ParameterError(f"{p}.tendon must be rigid or compliant, got {self.tendon!r}")
         for field_name in ("tendon_strain_at_one_norm_force", "max_contraction_velocity",

@@ -10,11 +10,14 @@ JSON/TOML data, then validated by the dataclass itself. Every error is a
 from __future__ import annotations
 
 import dataclasses
+import re
 import types
 import typing
 from typing import Any
 
-from .params import LINKS, BodyParameters, Link, ParameterError, SimulationConfig
+from .params import JOINTS, LINKS, BodyParameters, Link, ParameterError, SimulationConfig
+
+_ELEMENT = re.compile(r"(\w+)\[(\w+)\]")
 
 _TRUE = {"true", "yes", "on", "1"}
 _FALSE = {"false", "no", "off", "0"}
@@ -227,6 +230,9 @@ def set_path(config: SimulationConfig, path: str, value: Any) -> SimulationConfi
         here = ".".join(keys[:i])
         key = keys[i]
         full = ".".join(keys[:i + 1])
+        element = _ELEMENT.fullmatch(key)
+        if element and i + 1 == len(keys) and dataclasses.is_dataclass(obj):
+            return _set_element(obj, here, *element.groups(), value)
         if isinstance(obj, BodyParameters) and key in LINKS:
             if i + 1 == len(keys):
                 raise ParameterError(f"{full} is a link: set one of its fields "
@@ -258,6 +264,41 @@ def set_path(config: SimulationConfig, path: str, value: Any) -> SimulationConfi
             raise _prefix(exc, here) from None
 
     return replace(config, 0)
+
+
+def element_names(obj, name: str) -> tuple[str, ...]:
+    """Names of the elements of the tuple field ``name``: joints, or the muscles of ``obj``."""
+    value = getattr(obj, name)
+    if not isinstance(value, tuple):
+        return ()
+    names = getattr(obj, "names", None)
+    if isinstance(names, tuple) and name != "names" and len(value) == len(names):
+        return names
+    if len(value) == len(JOINTS) and typing.get_args(_hints(type(obj))[name]) == (float,) * 3:
+        return JOINTS
+    return ()
+
+
+def _set_element(obj, here: str, name: str, index: str, value):
+    """``obj`` with one element of its tuple field ``name`` set (``kp[ankle]``, ``…[tib_ant]``)."""
+    path = f"{here}.{name}" if here else name
+    fields = {f.name for f in dataclasses.fields(obj)}
+    if name not in fields:
+        raise ParameterError(f"{path}[{index}]: unknown parameter; {here or 'the config'} has "
+                             f"{', '.join(_field_names(type(obj)))}")
+    current = getattr(obj, name)
+    names = element_names(obj, name)
+    if not isinstance(current, tuple) or not names:
+        raise ParameterError(f"{path}[{index}]: {path} has no elements to set by name")
+    if index not in names:
+        raise ParameterError(f"{path}[{index}]: unknown element {index!r}; {path} has "
+                             f"{', '.join(names)}")
+    new = list(current)
+    new[names.index(index)] = coerce(value, float, f"{path}[{index}]")
+    try:
+        return dataclasses.replace(obj, **{name: tuple(new)})
+    except ParameterError as exc:
+        raise _prefix(exc, here) from None
 
 
 def leaf_paths(config: SimulationConfig | None = None) -> dict[str, Any]:

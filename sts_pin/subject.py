@@ -18,6 +18,11 @@ length scale and k_M the mass scale of the chain:
   damping, learned damping R3, cushion C2 and R2) scales with the joint-space inertia,
   k_M k_L²; every gain acting on the COM or the hip point (C_P, R_D, the seat, the seat plan's
   hip PD) with the mass, k_M. Movement timing is kept (durations, seat-off plan).
+- the nine muscles: optimal fibre and tendon slack lengths and the fitted musculotendon
+  lengths and moment arms (``geometry_scale``) × k_L, as OpenSim's scale tool does for a uniform
+  scale; max isometric forces × M / M₀, because muscle volume grows as mass × height (Handsfield
+  et al. 2014, J Biomech 47:631) and PCSA = volume / l_opt. Their torque capacity then grows as
+  M·H, as the torques the body needs do. The thesis's muscle unit: its moment arm × k_L.
 
 Scaling to the config's own height, mass and legs returns it unchanged.
 """
@@ -108,7 +113,12 @@ def scale_subject(config: SimulationConfig, height: float | None = None, mass: f
             "stiffness": k_mass, "damping": k_mass, "lift_speed": kl}))
     ma = config.model_a
     ma = _scaled(ma, joint)
-    ma = dataclasses.replace(ma, cushion=_scaled(ma.cushion, cushion),
+    muscles = _scaled(ma.muscles, {"max_isometric_force": mass / body.subject_mass,
+                                   "optimal_fiber_length": kl, "tendon_slack_length": kl,
+                                   "geometry_scale": kl})
+    ma = dataclasses.replace(ma, muscles=muscles,
+                             alternate_hill=_scaled(ma.alternate_hill, {"moment_arm": kl}),
+                             cushion=_scaled(ma.cushion, cushion),
                              pid=_scaled(ma.pid, {"kp": k_joint, "kd": k_joint, "ki": k_joint}),
                              seat=_scaled(ma.seat, {"stiffness": k_mass, "damping": k_mass}))
     foot = _scaled(config.foot, {"length": kl, "heel_behind_ankle": kl})

@@ -28,6 +28,12 @@ CASES = [
     (["--set", "model_a.nope=1"], ["model_a.nope", "unknown parameter"]),
     (["--set", "solver.max_rhs_calls=1.5"], ["solver.max_rhs_calls", "an integer"]),
     (["--set", "nonsense"], ["PATH=VALUE"]),
+    # one element of a per-joint or per-muscle tuple, by name
+    (["--set", "model_a.pid.kp[foot]=1"], ["model_a.pid.kp[foot]", "unknown element", "ankle, knee, hip"]),
+    (["--set", "model_a.pid.kp[knee]=-1"], ["model_a.pid.kp[knee]", "got -1"]),
+    (["--set", "model_a.muscles.max_isometric_force[tib]=1"], ["max_isometric_force[tib]", "tib_ant"]),
+    (["--set", "model_a.muscles.optimal_fiber_length[soleus]=0"], ["optimal_fiber_length[soleus]", "(0, inf]"]),
+    (["--set", "model_a.muscles.force_scale[ankle]=1"], ["model_a.muscles.force_scale", "no elements"]),
     # 2. outputs that cannot be written
     (["--dt", "1e-9"], ["solver.dt", "output samples"]),
     # 3. physical upper bounds instead of hangs

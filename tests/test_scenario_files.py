@@ -65,3 +65,19 @@ def test_subject_table_scales_and_the_resolved_scenario_is_concrete(tmp_path):
         from_toml("[subject]\nheight = 1.9\nwidth = 2\n")
     with pytest.raises(Exception, match=r"subject.height must be in \[1, 2.3\] m"):
         from_toml("[subject]\nheight = 3.0\n")
+
+
+def test_set_one_element_of_a_tuple_by_joint_or_muscle_name():
+    from sts_pin.paramtree import set_path
+    config = SimulationConfig()
+    knee = set_path(config, "model_a.pid.kp[knee]", "1e4")
+    assert knee.model_a.pid.kp == (config.model_a.pid.kp[0], 1e4, config.model_a.pid.kp[2])
+    tib = set_path(config, "model_a.muscles.max_isometric_force[tib_ant]", 3000)
+    forces = list(config.model_a.muscles.max_isometric_force)
+    forces[-1] = 3000.0
+    assert tib.model_a.muscles.max_isometric_force == tuple(forces)
+    # the elements follow the run's own muscle list
+    two = set_path(set_path(set_path(config, "model_a.muscles.names", "(soleus,tib_ant)"),
+                            "model_a.muscles.max_isometric_force", "(1,2)"),
+                   "model_a.muscles.max_isometric_force[soleus]", "5")
+    assert two.model_a.muscles.max_isometric_force == (5.0, 2.0)

@@ -60,3 +60,28 @@ def test_subjects_out_of_range(tmp_path, capsys, args, words):
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and words in err
     assert not (tmp_path / "never").exists()
+
+
+def test_muscles_scale_with_the_subject():
+    """Lengths × k_L, F_max × M/M₀: at one posture the normalised fibre state is unchanged and
+    every muscle's joint torque at full activation grows exactly as M·H (Handsfield et al. 2014)."""
+    from sts_pin.muscles.hill import HillMuscles
+    config = SimulationConfig()
+    tall = scale_subject(config, 1.90, 95.0)
+    kl, km = 1.90 / 1.72, 95.0 / 72.6
+    ref, big = config.model_a.muscles, tall.model_a.muscles
+    np.testing.assert_allclose(big.max_isometric_force, np.array(ref.max_isometric_force) * km)
+    np.testing.assert_allclose(big.optimal_fiber_length, np.array(ref.optimal_fiber_length) * kl)
+    np.testing.assert_allclose(big.tendon_slack_length, np.array(ref.tendon_slack_length) * kl)
+    assert big.geometry_scale == pytest.approx(kl)
+    np.testing.assert_allclose(tall.model_a.alternate_hill.moment_arm,
+                               np.array(config.model_a.alternate_hill.moment_arm) * kl)
+    q, v = np.radians([92.0, -50.0, 75.0]), np.array([0.4, -1.0, 0.8])
+    small_m, big_m = HillMuscles(ref).mechanics(q, v), HillMuscles(big).mechanics(q, v * 1.0)
+    np.testing.assert_allclose(big_m["ln"], small_m["ln"], rtol=1e-12)
+    np.testing.assert_allclose(big_m["cos"], small_m["cos"], rtol=1e-12)
+    np.testing.assert_allclose(big_m["R"], small_m["R"] * kl, rtol=1e-12, atol=1e-15)
+    # fibre velocity in optimal lengths per second is unchanged too: the same joint speeds
+    np.testing.assert_allclose(big_m["vn"], small_m["vn"], rtol=1e-12, atol=1e-15)
+    tau = lambda m: m["R"].T * (m["active"] + m["passive"])     # per muscle, at full activation
+    np.testing.assert_allclose(tau(big_m), tau(small_m) * km * kl, rtol=1e-12, atol=1e-9)

@@ -25,7 +25,8 @@ def load_geometry_data() -> dict:
 class MuscleGeometry:
     """L(θ), R(θ) = −∂L/∂θ (muscles × joints) and ∂R/∂θ for a set of muscles, vectorised."""
 
-    def __init__(self, names: tuple[str, ...], data: dict | None = None):
+    def __init__(self, names: tuple[str, ...], data: dict | None = None, scale: float = 1.0):
+        """``scale``: multiplier of every length and moment arm (a subject's length scale)."""
         data = data or load_geometry_data()
         self.names = tuple(names)
         self.centre = np.array([data["centre"][j] for j in JOINTS])
@@ -58,7 +59,7 @@ class MuscleGeometry:
         self.coefficients = np.zeros((len(self.names), T))
         for i, row in enumerate(rows):
             for k, c in row.items():
-                self.coefficients[i, k] = c
+                self.coefficients[i, k] = c * scale
         self.spans = np.array([[j in data["muscles"][n]["joints"] for j in JOINTS] for n in self.names])
         self._deg = int(self.exponents.max()) + 1
         # D[k] maps the monomial vector to its derivative along x_k: ∂x^e/∂x_k = e_k x^(e − 1_k)

@@ -45,7 +45,7 @@ class HillMuscles:
         self.names = tuple(p.names)
         n = self.n = len(self.names)
         self.state_labels = tuple(f"activation[{m}]" for m in self.names)
-        self.geometry = MuscleGeometry(self.names)
+        self.geometry = MuscleGeometry(self.names, scale=p.geometry_scale)
         self.fmax = np.array(p.max_isometric_force, dtype=float) * p.force_scale
         self.lopt = np.array(p.optimal_fiber_length, dtype=float)
         self.slack = np.array(p.tendon_slack_length, dtype=float)
