@@ -5,10 +5,11 @@ For ``--muscles none``, ``alternate-hill`` and ``hill`` (LSODA, analytic/chained
 rtol = atol = 1e-6) it reports, in one run of the benchmark: the median solve time over N
 solves (default 5), the rhs and Jacobian calls counted by the system, microseconds per rhs and
 per Jacobian call at a mid-motion state, and the ratio of each solve time to the muscle-less
-one. A run that fails (the default motion with nine muscles cannot rise: its dorsiflexors fall
-short at seat-off) is timed up to its failure and says when it failed. ``--config`` runs
-another motion (e.g. ``examples/feasible.json``), ``--t-end`` a shorter span (e.g. 0.85 s, where the
-nine-muscle default run still meets its demand). Writes ``benchmarks/muscles_results*.json``.
+one. A run that fails (e.g. nine muscles without reserve actuators) is timed up to its failure
+and says when it failed. ``--config`` runs another motion (e.g. ``examples/feasible.json``),
+``--t-end`` a shorter span, ``--method`` another solver for the muscle runs (the muscle-less
+reference stays the default LSODA). Prints the machine and versions and writes the figures to
+``benchmarks/results/bench_muscles-<UTC time>.json`` (git-ignored).
 """
 from __future__ import annotations
 
@@ -20,7 +21,12 @@ import time
 import timeit
 from pathlib import Path
 
+import sys
+
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from bench_solve import RESULTS, machine  # noqa: E402
 
 import sts_pin
 from sts_pin.params import MUSCLE_MODELS
@@ -61,31 +67,39 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--config", default=None, help="parameters of the motion (default: the default run)")
     parser.add_argument("--t-end", type=float, default=None, help="end of the runs, s (default: the motion's, 4 s)")
+    parser.add_argument("--method", default=None, help="solver of the muscle runs (default: the config's, LSODA)")
     args = parser.parse_args()
+    import dataclasses
     base = sts_pin.SimulationConfig()
     if args.config:
         from sts_pin.cli import load_config
         base = load_config(args.config)
     if args.t_end is not None:
-        import dataclasses
         base = base.replace(solver=dataclasses.replace(base.solver, t_end=args.t_end))
-    rows = [bench(base.replace(muscles=m), args.repeats) for m in MUSCLE_MODELS]
+    muscled = base if args.method is None else base.replace(
+        solver=dataclasses.replace(base.solver, method=args.method))
+    rows = [bench((base if m == "none" else muscled).replace(muscles=m), args.repeats)
+            for m in MUSCLE_MODELS]
+    for r, m in zip(rows, MUSCLE_MODELS):
+        r["method"] = (base if m == "none" else muscled).solver.method
     ref = rows[0]["median_solve_s"]
-    print(f"{args.config or 'default'} motion, {base.solver.t_end:g} s, LSODA, rtol = atol = "
-          f"{base.solver.rtol:g}, median of {args.repeats} solves; {platform.processor() or platform.machine()}, "
-          f"Python {platform.python_version()}")
-    print(f"{'muscles':15s} {'states':>6s} {'solve s':>8s} {'x none':>7s} {'nfev':>6s} {'njev':>5s} "
-          f"{'us/rhs':>7s} {'us/jac':>7s}  note")
+    info = machine()
+    print(f"{args.config or 'default'} motion, {base.solver.t_end:g} s, rtol = atol = "
+          f"{base.solver.rtol:g}, median of {args.repeats} solves; {info}")
+    print(f"{'muscles':15s} {'method':>6s} {'states':>6s} {'solve s':>8s} {'x none':>7s} {'nfev':>6s} "
+          f"{'njev':>5s} {'us/rhs':>7s} {'us/jac':>7s}  note")
     for r in rows:
         r["ratio_to_none"] = r["median_solve_s"] / ref
         note = f"FAILED at {r['failed_at_s']:.2f} s (timed to the failure)" if r["failed"] else ""
-        print(f"{r['model']:15s} {r['states']:6d} {r['median_solve_s']:8.3f} {r['ratio_to_none']:7.2f} "
+        print(f"{r['model']:15s} {r['method']:>6s} {r['states']:6d} {r['median_solve_s']:8.3f} {r['ratio_to_none']:7.2f} "
               f"{r['nfev']:6d} {r['njev']:5d} {r['us_per_rhs']:7.1f} {r['us_per_jacobian']:7.1f}  {note}")
-    name = "muscles_results" + (f"_{Path(args.config).stem}" if args.config else "") + \
-        (f"_{args.t_end:g}s" if args.t_end is not None else "")
-    out = Path(__file__).with_name(name + ".json")
-    out.write_text(json.dumps({"repeats": args.repeats, "config": args.config,
-                               "machine": platform.platform(), "rows": rows}, indent=2) + "\n")
+    import datetime
+    stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y%m%dT%H%M%SZ")
+    RESULTS.mkdir(exist_ok=True)
+    out = RESULTS / f"bench_muscles-{stamp}.json"
+    out.write_text(json.dumps({"repeats": args.repeats, "config": args.config, "t_end": args.t_end,
+                               "machine": info, "rows": rows}, indent=2) + "\n")
+    print(f"wrote {out}")
 
 
 if __name__ == "__main__":

@@ -6,8 +6,7 @@ the system itself (scipy's BDF/Radau ``nfev`` leaves out the calls their finite-
 Jacobian makes), microseconds per rhs call, and the accuracy against a tight reference
 (max |Δθ_A| in degrees). Prints the machine (CPU model, cores) and the versions of python,
 numpy, scipy and pinocchio with the table, and writes all of it as JSON to ``--out`` (default
-``benchmarks/results/bench_solve-<UTC time>.json``, git-ignored; the tracked
-``benchmarks/results.json`` is a recorded reference and is never rewritten).
+``benchmarks/results/bench_solve-<UTC time>.json``, git-ignored).
 """
 from __future__ import annotations
 
