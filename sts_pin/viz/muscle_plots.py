@@ -65,7 +65,10 @@ def activation_figure(cols) -> Figure:
         ax.set_title("Nine-muscle model: excitations from the PID demand and activations (τa 15 ms, τd 60 ms)")
         for j in JOINTS:
             ax2.plot(t, cols[f"{j}_shortfall"], label=j)
+        reserved = any(f"{j}_reserve" in cols and np.any(cols[f"{j}_reserve"] != 0) for j in JOINTS)
         ax2.set_ylabel("shortfall (N m)")
+        if reserved:
+            ax2.set_title("demand beyond the muscles, supplied by the reserve actuators", fontsize=9)
     else:
         for k, name in enumerate(_names(cols, "_gto_force")):
             ax.plot(t, cols[f"{name}_gto_force"], color=f"C{k}", label=f"{name} GTO")
