@@ -175,7 +175,8 @@ def _simulate(args) -> int:
         print(f"  largest coupling deformation {s['max_coupling_deformation']['largest_mm'] * 1e3:.2f} um")
     behind = s["centre_of_pressure"]["behind_heel_intervals"]
     if behind:
-        spans = ", ".join(f"{a:.2f}-{b:.2f} s" for a, b in behind)
+        from .muscles.records import spans_text
+        spans = spans_text(behind)
         print(f"  WARNING: centre of pressure behind the heel during {spans} "
               f"(max x = {s['centre_of_pressure']['max_cop_x_m']:.3f} m); a real foot would tip")
     from .muscles.records import reserve_warning

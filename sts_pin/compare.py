@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .muscles.records import spans_text
 from .params import JOINTS, MUSCLE_MODELS, ParameterError, SimulationConfig
 
 TABLE7 = (
@@ -189,7 +190,7 @@ def write_outputs(runs: list[dict], directory: Path) -> None:
         mus = r["result"].summary["muscles"]
         short = mus["shortfall"]
         parts = [f"{j} up to {short[j]['peak_N_m']:+.1f} N m at {short[j]['peak_time']:.2f} s "
-                 f"(" + ", ".join(f"{a:.2f}-{b:.2f} s" for a, b in short[j]["intervals"]) + ")"
+                 f"({spans_text(short[j]['intervals'])})"
                  for j in JOINTS if short[j]["intervals"]]
         how = ("supplied by the reserve actuators, so its net torques include them"
                if mus.get("reserve_actuators") else "not supplied (no reserve actuators)")

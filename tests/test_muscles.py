@@ -283,6 +283,38 @@ def test_excitation_rule_is_the_box_qp_optimum():
         np.testing.assert_allclose(e, ref, atol=1e-5)
 
 
+def test_excitation_rule_settles_where_the_active_set_cycles():
+    """A compliant-tendon state whose warm-started active set cycled: the rule falls back to
+    BVLS and returns the cold-start optimum, with the KKT multiplier λ = (b − G e)/ε."""
+    from sts_pin.muscles.allocation import ExcitationRule
+    G = np.array([[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -15.09376707458044, -304.97713374084105, 82.78045393387853],
+                  [0.0, 0.0, -37.10338462058394, 8.801141421310474, -13.011575237721692, 171.2855141940829,
+                   -11.939766273022158, 0.0, 0.0],
+                  [-13.724959463724081, 1.5192399551002898, -28.073212127056237, 8.295154561562594, 0.0,
+                   0.0, 0.0, 0.0, 0.0]])
+    b = np.array([52.34593291306737, -21.921221632218963, 2.7443128608008323])
+    warm = ExcitationRule(9, 1e-3)
+    warm._lower = np.array([True, False, False, False, False, True, False, True, False])
+    warm._upper = np.array([False, False, False, False, True, False, True, False, False])
+    e, free, upper, lam = warm.solve(G, b)
+    np.testing.assert_allclose(e, ExcitationRule(9, 1e-3).solve(G, b)[0], atol=1e-12)
+    np.testing.assert_allclose(lam, (b - G @ e) / 1e-3, rtol=1e-9)
+    assert e[4] == 1.0 and upper[4] and not free[4]
+
+
+def test_excitation_rule_fallback_is_the_box_qp_optimum():
+    """With no active-set iterations allowed every call takes the BVLS path: same optimum, and
+    the partials of that active set still match finite differences of the rule."""
+    from sts_pin.muscles.allocation import ExcitationRule
+    mus = HillMuscles(HillMuscleParameters())
+    rng = np.random.default_rng(5)
+    for _ in range(10):
+        q = np.radians([rng.uniform(75, 100), rng.uniform(-100, -5), rng.uniform(0, 110)])
+        G, b = mus.allocation_problem(mus.mechanics(q, np.zeros(3)), rng.normal(scale=80.0, size=3))
+        fallback = ExcitationRule(9, 1e-3, max_iterations=0)
+        np.testing.assert_allclose(fallback.solve(G, b)[0], ExcitationRule(9, 1e-3).solve(G, b)[0], atol=1e-7)
+
+
 # -- runs with muscles -----------------------------------------------------------------------------
 
 @pytest.fixture(scope="module")

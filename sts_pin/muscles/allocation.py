@@ -10,7 +10,8 @@ the least sum of squared excitations that meets the demand (ε small) and, where
 beyond the muscles, the one closest to it: the shortfall b − G e is then reported, never hidden.
 ε > 0 keeps the problem strictly convex, so the solution is unique and continuous in (G, b).
 Solved by an active-set method on the box, warm-started from the previous call's active set
-(a cache only: the optimum does not depend on it). Within an active set the solution is
+(a cache only: the optimum does not depend on it); should it cycle (it can, on degenerate
+problems), scipy's bounded least squares (``lsq_linear``, BVLS) on the same problem decides. Within an active set the solution is
 e_free = G_fᵀ (G_f G_fᵀ + ε I)⁻¹ (b − G_u 1) (u: the muscles at 1), which gives the partials.
 """
 from __future__ import annotations
@@ -30,8 +31,9 @@ def _solve3(K: np.ndarray, c: np.ndarray) -> np.ndarray:
 
 
 class ExcitationRule:
-    def __init__(self, n: int, regularisation: float):
+    def __init__(self, n: int, regularisation: float, max_iterations: int | None = None):
         self.n = n
+        self.max_iterations = 4 * n + 4 if max_iterations is None else max_iterations
         self.eps = float(regularisation)
         self._lower = np.zeros(n, dtype=bool)
         self._upper = np.zeros(n, dtype=bool)
@@ -40,7 +42,7 @@ class ExcitationRule:
     def solve(self, G: np.ndarray, b: np.ndarray):
         """(e, free mask, upper mask, λ) with λ = (G_f G_fᵀ + ε I)⁻¹ (b − G_u 1)."""
         lower, upper = self._lower, self._upper
-        for _ in range(4 * self.n + 4):
+        for _ in range(self.max_iterations):
             free = ~(lower | upper)
             Gf = G * free
             c = b - G @ upper
@@ -62,8 +64,24 @@ class ExcitationRule:
                 lower[k] = upper[k] = False
                 continue
             break
-        else:  # pragma: no cover - the box QP always settles within these iterations
-            raise RuntimeError("excitation rule: active set did not settle")
+        else:
+            return self._bounded_least_squares(G, b)
+        self._lower, self._upper = lower, upper
+        return e, free, upper, lam
+
+    def _bounded_least_squares(self, G, b):
+        """The same optimum by BVLS on [G; √ε I] e ≈ [b; 0]; its active set then gives e and λ
+        exactly as the active-set method would."""
+        from scipy.optimize import lsq_linear
+        A = np.vstack([G, np.sqrt(self.eps) * np.eye(self.n)])
+        rhs = np.concatenate([b, np.zeros(self.n)])
+        x = lsq_linear(A, rhs, bounds=(0.0, 1.0), method="bvls", tol=1e-14).x
+        g = G.T @ ((b - G @ x) / self.eps)          # KKT: x = clip(g, 0, 1)
+        lower, upper = (x <= 1e-12) & (g <= 0.0), (x >= 1.0 - 1e-12) & (g >= 1.0)
+        free = ~(lower | upper)
+        Gf = G * free
+        lam = _solve3(Gf @ Gf.T + self._eye, b - G @ upper)
+        e = np.where(free, G.T @ lam, upper).astype(float)
         self._lower, self._upper = lower, upper
         return e, free, upper, lam
 

@@ -94,6 +94,15 @@ def muscle_summary(rec: dict | None, time: np.ndarray) -> dict | None:
     return out
 
 
+def spans_text(spans, limit: int = 4) -> str:
+    """``0.77-1.64 s, …``: at most ``limit`` intervals, then how many more and their total time."""
+    shown = ", ".join(f"{a:.2f}-{b:.2f} s" for a, b in spans[:limit])
+    if len(spans) <= limit:
+        return shown
+    total = sum(b - a for a, b in spans)
+    return f"{shown}, and {len(spans) - limit} more ({len(spans)} intervals, {total:.2f} s in all)"
+
+
 def reserve_warning(muscles: dict | None) -> str | None:
     """One line naming each joint whose reserve actuator was used, with its peak and intervals."""
     reserve = (muscles or {}).get("reserve")
@@ -103,8 +112,8 @@ def reserve_warning(muscles: dict | None) -> str | None:
     for joint in JOINTS:
         r = reserve[joint]
         if r["intervals"]:
-            spans = ", ".join(f"{a:.2f}-{b:.2f} s" for a, b in r["intervals"])
-            used.append(f"{joint} up to {r['peak_N_m']:+.0f} N m at {r['peak_time']:.2f} s ({spans})")
+            used.append(f"{joint} up to {r['peak_N_m']:+.0f} N m at {r['peak_time']:.2f} s "
+                        f"({spans_text(r['intervals'])})")
     if not used:
         return None
     return ("the muscles fell short of the PID demand and the reserve actuators supplied the rest: "
