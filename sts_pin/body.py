@@ -31,6 +31,7 @@ class _PointModel:
     def __init__(self, model: pin.Model, total_mass: float):
         self.model = model
         self.data = model.createData()
+        self._com = self.data.com[0]  # a view of the Data's storage (see Body.__init__)
         self.total_mass = total_mass  # divides F to make the "gravity" of the copy
 
     def set_force(self, fx: float, fy: float) -> None:
@@ -49,6 +50,11 @@ class _PointModel:
     def position_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         J = pin.jacobianCenterOfMass(self.model, self.data, q)
         return self.data.com[0][:2].copy(), J[:2].copy()
+
+    def height_jacobian(self, q: np.ndarray) -> tuple[float, np.ndarray]:
+        """The point's height y (m) and the y row of its Jacobian (3,): the rhs's path."""
+        J = pin.jacobianCenterOfMass(self.model, self.data, q)  # a new array each call
+        return float(self._com[1]), J[1]
 
 
 class Body:
@@ -69,6 +75,7 @@ class Body:
         self.moving_mass = sum(link.mass for link in self.params.links[1:])
         self.total_mass = self.params.total_mass
         self._moving_share = self.moving_mass / self.total_mass
+        self._foot_term = ((self.foot_mass / self.total_mass) * self.foot_com).tolist()
         self.ankle_position = np.array([foot.length, 0.0])
 
         # J_comᵀ F = -g(q) of a copy whose gravity is F/M (eq 44); M is the four-link mass.
@@ -81,6 +88,9 @@ class Body:
         self._hip = _PointModel(hip_model, 1.0)
 
         self._joint_ids = tuple(self.model.getJointId(j) for j in ("ankle", "knee", "hip"))
+        # data.com[0] is a view of the Data's own storage (fixed at createData): read after each
+        # jacobianCenterOfMass, it spares converting the vector anew per call (~1 µs)
+        self._com_view = self.data.com[0]
         self.lower = self.model.lowerPositionLimit.copy()
         self.upper = self.model.upperPositionLimit.copy()
 
@@ -91,9 +101,15 @@ class Body:
 
     def com_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Four-link COM (x, y) and its 2×3 Jacobian."""
+        cx, cy, J = self.com_values(q)
+        return np.array([cx, cy]), J
+
+    def com_values(self, q: np.ndarray) -> tuple[float, float, np.ndarray]:
+        """Four-link COM x, y (floats, m) and its 2×3 Jacobian: the rhs's path."""
         J = pin.jacobianCenterOfMass(self.model, self.data, q)
-        c = self._moving_share * self.data.com[0][:2] + (self.foot_mass / self.total_mass) * self.foot_com
-        return c, self._moving_share * J[:2]
+        cx, cy, _ = self._com_view.tolist()
+        share, (fx, fy) = self._moving_share, self._foot_term
+        return share * cx + fx, share * cy + fy, share * J[:2]
 
     def com_force_dq(self, q: np.ndarray, force: np.ndarray) -> np.ndarray:
         """∂(J_comᵀ F)/∂q for a constant world force F (x, y) shared by mass (eq 44)."""
@@ -108,6 +124,10 @@ class Body:
     def hip_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Hip joint centre (x, y) and its 2×3 Jacobian."""
         return self._hip.position_jacobian(q)
+
+    def hip_height_jacobian(self, q: np.ndarray) -> tuple[float, np.ndarray]:
+        """Hip joint centre height y (m) and the y row of its Jacobian (3,)."""
+        return self._hip.height_jacobian(q)
 
     def hip_force_dq(self, q: np.ndarray, force: np.ndarray) -> np.ndarray:
         return self._hip.generalized_force_dq(q, force[0], force[1])

@@ -102,7 +102,10 @@ class BodyComponent:
 
     def evaluate(self, t, x, u):
         v = x[self._v]
-        acc = self.model.acceleration(x[self._q], v, *self._args(t, u))
+        args = [u[name] for name in self.inputs]
+        if self.pass_time:
+            args.append(t)
+        acc = self.model.acceleration(x[self._q], v, *args)
         return np.concatenate((v, acc)), _NO_OUTPUTS
 
     def output_signals(self, t, x, u):

@@ -31,6 +31,7 @@ class ModelV:
         self.params = params
         self.pd = ComPD(params)
         self.learned_damping = np.array(params.learned_damping, dtype=float)
+        self._learned_damping = self.learned_damping.tolist()
         self.cushion = Cushion(params.limits, params.cushion)
 
     seat_plan = None
@@ -41,24 +42,33 @@ class ModelV:
         plan = self.seat_plan
         if plan is None or t >= plan.t_end:
             return None
-        point, J = self.body.hip_jacobian(q)
-        jy = J[1]
-        force, gain = plan.force(t, point[1], jy @ v)
+        y, jy = self.body.hip_height_jacobian(q)
+        force, gain = plan.force(t, y, float(jy @ v))
         return force, gain, jy
 
     def torque(self, q, v, comb, comb_vel, t=0.0):
         """Joint torques (N m) acting on model-V, and the PD force T_d (N)."""
-        com, J = self.body.com_jacobian(q)
-        force = self.pd.force(comb, comb_vel, com, J @ v)
-        tau = J.T @ force - self.learned_damping * v + self.cushion.torque(q, v)
+        tau, force = self._torque_values(q, v, comb, comb_vel, t)
+        return np.array(tau), np.array(force)
+
+    def _torque_values(self, q, v, comb, comb_vel, t):
+        """:meth:`torque` as lists of floats (the rhs's path): per joint in scalar arithmetic,
+        the same operations in the same order as :meth:`acceleration_partials`."""
+        cx, cy, J = self.body.com_values(q)
+        vx, vy = (J @ v).tolist()
+        fx, fy = self.pd.force_values(comb.tolist(), comb_vel.tolist(), cx, cy, vx, vy)
+        vs = v.tolist()
+        cushion = self.cushion.torque_values(q.tolist(), vs)
+        tau = [jf - d * w + c for jf, d, w, c in
+               zip((J.T @ np.array([fx, fy])).tolist(), self._learned_damping, vs, cushion)]
         hip = self._hip_pd(q, v, t)
         if hip is not None:
-            tau = tau + hip[2] * hip[0]
-        return tau, force
+            f = hip[0]
+            tau = [ti + jy * f for ti, jy in zip(tau, hip[2].tolist())]
+        return tau, (fx, fy)
 
     def acceleration(self, q, v, comb, comb_vel, t=0.0) -> np.ndarray:
-        tau, _ = self.torque(q, v, comb, comb_vel, t)
-        return self.body.aba(q, v, tau)
+        return self.body.aba(q, v, np.array(self._torque_values(q, v, comb, comb_vel, t)[0]))
 
     def acceleration_partials(self, q, v, comb, comb_vel, t=0.0):
         """(∂q̈/∂q, ∂q̈/∂v) of model-V."""
@@ -96,12 +106,17 @@ class ModelA:
         self.body = body
         self.params = params
         self.damping = np.array(params.physiological_damping, dtype=float)
+        self._damping = self.damping.tolist()
         self.cushion = Cushion(params.limits, params.cushion)
         self.seat = seat
 
     def net_torque(self, q, v, tau_pid) -> np.ndarray:
         """Net joint torque (eq 29-31): τ_CR − R_phys ω_A + cushion, N m."""
-        return tau_pid - self.damping * v + self.cushion.torque(q, v)
+        return np.array(self._net_torque_values(q.tolist(), v.tolist(), tau_pid.tolist()))
+
+    def _net_torque_values(self, q: list, v: list, tau_pid: list) -> list[float]:
+        cushion = self.cushion.torque_values(q, v)
+        return [tp - d * w + c for tp, d, w, c in zip(tau_pid, self._damping, v, cushion)]
 
     def seat_force(self, q, v):
         """Vertical seat force (N), its partials (∂F/∂y, ∂F/∂ẏ) and the hip's (x, y) Jacobian."""
@@ -112,11 +127,13 @@ class ModelA:
         return force, df_dy, df_dvy, J
 
     def acceleration(self, q, v, tau_pid) -> np.ndarray:
-        tau = self.net_torque(q, v, tau_pid)
-        force, _, _, J = self.seat_force(q, v)
-        if force:
-            tau = tau + J[1] * force
-        return self.body.aba(q, v, tau)
+        tau = self._net_torque_values(q.tolist(), v.tolist(), tau_pid.tolist())
+        if self.seat is not None:
+            y, jy = self.body.hip_height_jacobian(q)
+            force = self.seat.force(y, float(jy @ v))[0]
+            if force:
+                tau = [ti + j * force for ti, j in zip(tau, jy.tolist())]
+        return self.body.aba(q, v, np.array(tau))
 
     def acceleration_partials(self, q, v, tau_pid):
         """(∂q̈/∂q, ∂q̈/∂v, ∂q̈/∂τ_CR = M⁻¹) of model-A."""

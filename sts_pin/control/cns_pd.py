@@ -20,6 +20,12 @@ class ComPD:
         """T_d (x, y), N."""
         return self.stiffness * (comb - com) + self.damping * (comb_vel - com_vel)
 
+    def force_values(self, comb, comb_vel, cx: float, cy: float, vx: float, vy: float) -> tuple[float, float]:
+        """:meth:`force` in floats (the rhs's path): COMB and its velocity as (x, y) pairs."""
+        kp, kd = self.stiffness, self.damping
+        return (kp * (comb[0] - cx) + kd * (comb_vel[0] - vx),
+                kp * (comb[1] - cy) + kd * (comb_vel[1] - vy))
+
     def static_sag(self, weight: float) -> float:
         """Distance COM-V sits below COMB when the PD alone carries ``weight`` (N), m."""
         return weight / self.stiffness

@@ -26,6 +26,7 @@ class JointPID:
         self.kp = np.array(gains.kp, dtype=float)
         self.kd = np.array(gains.kd, dtype=float)
         self.ki = np.array(gains.ki, dtype=float)
+        self._kp, self._kd, self._ki = self.kp.tolist(), self.kd.tolist(), self.ki.tolist()
         eye = np.eye(3)
         self._partials = Partials(
             dx_du={"model_v.q": eye, "model_a.q": -eye},
@@ -34,13 +35,19 @@ class JointPID:
                                           "model_a.q": -np.diag(self.kp), "model_a.v": -np.diag(self.kd)}})
 
     def evaluate(self, t, z, u):
-        qv, qa = u["model_v.q"], u["model_a.q"]
-        tau = self.kp * (qv - qa) + self.kd * (u["model_v.v"] - u["model_a.v"]) + self.ki * z
-        return qv - qa, {"model_a.pid.torque": tau}
+        error, tau = self._values(z, u)
+        return np.array(error), {"model_a.pid.torque": np.array(tau)}
 
     def output_signals(self, t, z, u):
-        return {"model_a.pid.torque": self.kp * (u["model_v.q"] - u["model_a.q"])
-                + self.kd * (u["model_v.v"] - u["model_a.v"]) + self.ki * z}
+        return {"model_a.pid.torque": np.array(self._values(z, u)[1])}
+
+    def _values(self, z, u) -> tuple[list[float], list[float]]:
+        """(θ_V − θ_A, τ_CR) per joint in floats: numpy costs ~1 µs per call on three elements."""
+        error = [a - b for a, b in zip(u["model_v.q"].tolist(), u["model_a.q"].tolist())]
+        tau = [kp * e + kd * (a - b) + ki * zi for kp, kd, ki, e, a, b, zi in
+               zip(self._kp, self._kd, self._ki, error, u["model_v.v"].tolist(), u["model_a.v"].tolist(),
+                   z.tolist())]
+        return error, tau
 
     def partials(self, t, z, u) -> Partials:
         """Constant: ∂ż/∂(θ_V, θ_A) = (I, −I); ∂τ_CR/∂(z, θ_V, ω_V, θ_A, ω_A) = (K_I, K_P, K_D, −K_P, −K_D)."""

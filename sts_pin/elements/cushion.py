@@ -34,6 +34,8 @@ class Cushion:
         self._r0 = r0
         self._f0 = r0 * r0 / (1.0 - r0 * r0)
         self._df0 = 2.0 * r0 / (1.0 - r0 * r0) ** 2
+        self._lower, self._upper = self.lower.tolist(), self.upper.tolist()
+        self._max_deformation = self.max_deformation.tolist()
 
     def deformation(self, theta: np.ndarray) -> np.ndarray:
         """Signed deformation θ_d beyond the limits (0 inside), rad."""
@@ -57,12 +59,30 @@ class Cushion:
 
     def torque(self, theta: np.ndarray, omega: np.ndarray) -> np.ndarray:
         """Cushion torque, N m (the right-hand side's path: no partials)."""
-        d = self.deformation(theta)
-        if not d.any():
-            return np.zeros(3)
-        f, _ = self.shape(np.abs(d) / self.max_deformation)
-        into = (d * omega >= 0.0) * self.damping  # R2 acts only while moving into the limit
-        return -self.stiffness * f * np.sign(d) - into * f * omega
+        return np.array(self.torque_values(np.asarray(theta, dtype=float).tolist(),
+                                           np.asarray(omega, dtype=float).tolist()))
+
+    def torque_values(self, theta: list[float], omega: list[float]) -> list[float]:
+        """:meth:`torque` of three Python floats per argument, as a list: the rhs's path.
+
+        numpy costs about 1 µs per call on three elements, several times this arithmetic, so
+        the joints go one by one in floats: the same operations in the same order as
+        :meth:`torque_and_partials` (so the same numbers, bit for bit)."""
+        d = [th - hi if th > hi else (th - lo if th < lo else 0.0)
+             for th, lo, hi in zip(theta, self._lower, self._upper)]
+        if d[0] == 0.0 and d[1] == 0.0 and d[2] == 0.0:
+            return [0.0, 0.0, 0.0]
+        c2, r0, tau = self.stiffness, self._r0, []
+        for di, w, dmax in zip(d, omega, self._max_deformation):
+            r = abs(di) / dmax
+            if r > r0:
+                f = self._f0 + self._df0 * (r - r0)
+            else:
+                f = r * r / (1.0 - r * r)
+            into = self.damping if di * w >= 0.0 else 0.0  # R2 acts only while moving into the limit
+            sign = 1.0 if di > 0.0 else (-1.0 if di < 0.0 else di)
+            tau.append(-c2 * f * sign - into * f * w)
+        return tau
 
     def torque_and_partials(self, theta: np.ndarray, omega: np.ndarray):
         """Cushion torque (N m) and its diagonal partials ∂τ/∂θ (N m/rad), ∂τ/∂ω (N m s/rad)."""
