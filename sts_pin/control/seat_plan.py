@@ -57,6 +57,15 @@ def smoothstep(tau: float) -> tuple[float, float]:
     return t2 * tau * (10.0 - 15.0 * tau + 6.0 * t2), 30.0 * t2 * (1.0 - tau) ** 2
 
 
+def _horner(coefficients: list[float], x: float) -> float:
+    """P.polyval(x, coefficients) (increasing powers) in floats: its Horner steps, in its order,
+    at a tenth of its cost on a scalar."""
+    value = coefficients[-1] + x * 0
+    for c in coefficients[-2::-1]:
+        value = c + value * x
+    return value
+
+
 class SeatPlan:
     """Planned hip height of model-V while seated, and the PD that places it."""
 
@@ -81,6 +90,7 @@ class SeatPlan:
             d = P.polyder(d) if d.size > 1 else np.zeros(1)
         self._q = q
         self._dq = P.polyder(q)
+        self._q_list, self._dq_list = q.tolist(), self._dq.tolist()
         self._decay0 = self.compression * q[0]
         self._off = self._compression_at(seat_off_time)
         self.lift_speed = params.lift_speed
@@ -97,8 +107,8 @@ class SeatPlan:
         tau_s = self._tau_s
         if t <= self.seat_off_time:
             tau = (t - t_u) / self.unloading
-            delta = self.compression * (1.0 - P.polyval(tau, self._q))
-            rate = -self.compression * P.polyval(tau, self._dq) / self.unloading
+            delta = self.compression * (1.0 - _horner(self._q_list, tau))
+            rate = -self.compression * _horner(self._dq_list, tau) / self.unloading
             if tau_s > 0.0:
                 e = math.exp(-(t - t_u) / tau_s)
                 delta += self._decay0 * e
