@@ -96,8 +96,9 @@ class Body:
 
     # ---- whole-body centre of mass (all four links, eq 36) ----
     def com(self, q: np.ndarray) -> np.ndarray:
-        c3 = pin.centerOfMass(self.model, self.data, q)[:2]
-        return self._moving_share * c3 + (self.foot_mass / self.total_mass) * self.foot_com
+        cx, cy, _ = pin.centerOfMass(self.model, self.data, q).tolist()
+        share, (fx, fy) = self._moving_share, self._foot_term
+        return np.array([share * cx + fx, share * cy + fy])
 
     def com_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Four-link COM (x, y) and its 2×3 Jacobian."""
@@ -184,20 +185,25 @@ class Body:
             for _ in range(model.njoints):
                 self._fext.append(pin.Force.Zero())
             self._hip_id = model.getJointId("hip")
+            self._zero_force = pin.Force.Zero()
         fext, hip = self._fext, self._hip_id
         pin.forwardKinematics(model, data, q)  # rnea leaves oMi alone
+        placements = data.oMi
         if seat_force:
-            px, _, pz = data.oMi[hip].translation
+            hip_placement = placements[hip]
+            px, _, pz = hip_placement.translation
             # the seat's (0, F, 0) at the hip joint centre p: its moment about the origin is p × f
             f = pin.Force(np.array([0.0, seat_force, 0.0]), np.array([-pz * seat_force, 0.0, px * seat_force]))
-            fext[hip] = data.oMi[hip].actInv(f)
+            fext[hip] = hip_placement.actInv(f)
         else:
-            fext[hip] = pin.Force.Zero()
+            fext[hip] = self._zero_force
         pin.rnea(model, data, q, v, a, fext)
         out = np.empty((4, 2))
-        for row, jid in enumerate(self._joint_ids):
-            out[row] = data.oMi[jid].act(data.f[jid]).linear[:2]
-        ankle = data.oMi[self._joint_ids[0]].act(data.f[self._joint_ids[0]])
+        joint_forces = data.f
+        world = [placements[jid].act(joint_forces[jid]) for jid in self._joint_ids]
+        for row, force in enumerate(world):
+            out[row] = force.linear[:2]
+        ankle = world[0]
         weight = self.foot_mass * self.params.gravity
         out[3] = out[0] + np.array([0.0, weight])
         moment = ankle.angular[2] + weight * self.foot_com[0]

@@ -126,14 +126,25 @@ class ModelA:
         force, df_dy, df_dvy = self.seat.force(point[1], J[1] @ v)
         return force, df_dy, df_dvy, J
 
-    def acceleration(self, q, v, tau_pid) -> np.ndarray:
-        tau = self._net_torque_values(q.tolist(), v.tolist(), tau_pid.tolist())
+    def _drive(self, q, v, tau_pid) -> tuple[list[float], float, list[float]]:
+        """(net torque, seat force, net torque plus the seat's J_hip,yᵀ F) in floats."""
+        net = self._net_torque_values(q.tolist(), v.tolist(), tau_pid.tolist())
+        force, tau = 0.0, net
         if self.seat is not None:
             y, jy = self.body.hip_height_jacobian(q)
             force = self.seat.force(y, float(jy @ v))[0]
             if force:
-                tau = [ti + j * force for ti, j in zip(tau, jy.tolist())]
-        return self.body.aba(q, v, np.array(tau))
+                tau = [ti + j * force for ti, j in zip(net, jy.tolist())]
+        return net, force, tau
+
+    def acceleration(self, q, v, tau_pid) -> np.ndarray:
+        return self.body.aba(q, v, np.array(self._drive(q, v, tau_pid)[2]))
+
+    def observe(self, q, v, tau_pid) -> tuple[np.ndarray, float, np.ndarray]:
+        """(net joint torque, seat force, acceleration) in one pass, the numbers of
+        :meth:`net_torque`, :meth:`seat_force` and :meth:`acceleration`."""
+        net, force, tau = self._drive(q, v, tau_pid)
+        return np.array(net), force, self.body.aba(q, v, np.array(tau))
 
     def acceleration_partials(self, q, v, tau_pid):
         """(∂q̈/∂q, ∂q̈/∂v, ∂q̈/∂τ_CR = M⁻¹) of model-A."""

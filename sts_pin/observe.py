@@ -61,10 +61,10 @@ class Observer:
             half = xa.shape[1] // 2
             deformation, foot_tilt = np.empty((n, 8)), xa[:, 2].copy()  # foot_z: its absolute angle
         trajectory, torque_signal = system.trajectory, system.torque_signal
+        if want_comb:
+            comb[:] = trajectory.sample(t)[:, :2]
         for k in range(n):
             tk = float(t[k])
-            if want_comb:
-                comb[k] = trajectory(tk)[:2]
             if compliant:
                 ca, cva = xa[k, :half], xa[k, half:]
                 if want_com_v:
@@ -96,13 +96,15 @@ class Observer:
                 tau_subject[k] = sig[subject]
                 if device:
                     tau_assist[k] = sig["assist.torque"]
+            if want_reactions:  # net torque, seat force and acceleration in one pass
+                tau_net[k], seat_force[k], acc = ma.observe(q, v, tau_drive)
+                forces, moment[k] = ma.body.reaction_forces(q, v, acc, seat_force[k])
+                joint_forces[k], grf[k] = forces.ravel(), forces[3]
+                continue
+            if want_torques:
                 tau_net[k] = ma.net_torque(q, v, tau_drive)
             if want_seat:
                 seat_force[k] = ma.seat_force(q, v)[0]
-            if want_reactions:
-                acc = ma.acceleration(q, v, tau_drive)
-                forces, moment[k] = ma.body.reaction_forces(q, v, acc, seat_force[k])
-                joint_forces[k], grf[k] = forces.ravel(), forces[3]
         if want_comb:
             out["comb"] = comb
         if want_com_v:
