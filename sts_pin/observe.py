@@ -21,9 +21,10 @@ GROUPS = {
     "torques": ("tau_pid", "tau_net", "tau_subject", "tau_assist", "power_pid", "power_net"),
     "seat": ("seat_force",),
     "reactions": ("joint_forces", "grf", "cop_x", "loaded", "coupling_deformation", "foot_tilt"),
+    "cushion": ("cushion_v", "cushion_a"),
 }
 """The outputs that are computed together (one pass over the samples each); the state copies
-(``angles_v`` …, ``cushion_v``, ``cushion_a``) come with every group."""
+(``angles_v``, ``rates_a``, …) come with every group."""
 _GROUP_OF = {key: group for group, keys in GROUPS.items() for key in keys}
 
 
@@ -43,17 +44,26 @@ class Observer:
         qv, vv, qa, va, z = (parts[k].T for k in ("q_v", "v_v", "q_a", "v_a", "integral"))
         mv, ma = system.model_v, system.model_a
         n = t.size
-        out = {"time": t, "angles_v": qv, "angles_a": qa, "rates_v": vv, "rates_a": va, "integral": z,
-               "cushion_v": mv.cushion.fraction(qv), "cushion_a": ma.cushion.fraction(qa)}
+        out = {"time": t, "angles_v": qv, "angles_a": qa, "rates_v": vv, "rates_a": va, "integral": z}
+        if "cushion" in need:
+            out["cushion_v"], out["cushion_a"] = mv.cushion.fraction(qv), ma.cushion.fraction(qa)
         want_comb, want_com_v, want_com_a = "comb" in need, "com_v" in need, "com_a" in need
         want_reactions = "reactions" in need
         want_torques = want_reactions or "torques" in need  # the reactions need model-A's drive
         want_seat = want_reactions or "seat" in need
-        tau_pid, tau_net, tau_subject, tau_assist = (np.zeros((n, 3)) for _ in range(4))
-        subject, device = system.subject_torque_signal, system.has("assist")
-        comb, com_v, com_a, com_a_vel, grf = (np.empty((n, 2)) for _ in range(5))
-        seat_force, moment = np.empty(n), np.empty(n)
-        joint_forces = np.empty((n, 8))
+        if want_torques:
+            tau_pid, tau_net, tau_subject, tau_assist = (np.zeros((n, 3)) for _ in range(4))
+            subject, device = system.subject_torque_signal, system.has("assist")
+        if want_comb:
+            comb = np.empty((n, 2))
+        if want_com_v:
+            com_v = np.empty((n, 2))
+        if want_com_a:
+            com_a, com_a_vel = np.empty((n, 2)), np.empty((n, 2))
+        if want_seat:
+            seat_force = np.empty(n)
+        if want_reactions:
+            grf, moment, joint_forces = np.empty((n, 2)), np.empty(n), np.empty((n, 8))
         compliant = getattr(ma, "compliant", False)
         if compliant:  # the models' own coordinates (12 positions, 12 rates)
             xv = X[system.layout.slices[mv.name]].T
