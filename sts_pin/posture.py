@@ -59,42 +59,90 @@ def posture_family(body: Body, target: np.ndarray, lower: np.ndarray, upper: np.
         if trial.residual < tol:
             ends.append(trial.q)
             continue
-        best = start.q
+        found = False
         for _ in range(30):
             mid = 0.5 * (good + bad)
-            trial = com_ik_fixed_ankle(body, target, mid, lower, upper, guess)
+            # Newton's steps from the last good posture decide most trials at a tenth of the
+            # bounded least squares' cost; a trial they do not reach goes to least squares
+            trial = _ik_newton(body, target, mid, lower, upper, guess, tol)
+            if trial is None:
+                trial = com_ik_fixed_ankle(body, target, mid, lower, upper, guess)
             if trial.residual < tol:
-                good, guess, best = mid, trial.q[1:], trial.q
+                good, guess, found = mid, trial.q[1:], True
             else:
                 bad = mid
-        ends.append(best)
+        # the end posture itself by the bounded least squares, as every other posture
+        ends.append(com_ik_fixed_ankle(body, target, good, lower, upper, guess).q if found else start.q)
     return ends[0], ends[1]
 
 
-def _projected_gauss_newton(body: Body, target: np.ndarray, q: np.ndarray, lower: np.ndarray,
-                            upper: np.ndarray, iterations: int = 30) -> np.ndarray:
-    """Least-norm Gauss-Newton on the COM with an active set: a joint at a bound whose step
-    would leave it is frozen and the step recomputed on the others."""
+def _ik_newton(body: Body, target: np.ndarray, ankle: float, lower: np.ndarray, upper: np.ndarray,
+               guess: np.ndarray, tol: float, iterations: int = 12) -> PostureSolution | None:
+    """Knee and hip putting the COM on ``target`` at ``ankle`` by Newton's steps from ``guess``
+    within the bounds; None unless they reach ``tol``."""
+    q = np.array([ankle, *np.clip(guess, lower[1:], upper[1:])])
     for _ in range(iterations):
         com, J = body.com_jacobian(q)
         r = target - com
-        if r @ r < 1e-20:
+        if r @ r < 1e-30:
             break
+        try:
+            step = np.linalg.solve(J[:, 1:], r)
+        except np.linalg.LinAlgError:
+            return None
+        q[1:] = np.clip(q[1:] + step, lower[1:], upper[1:])
+    residual = float(np.linalg.norm(body.com(q) - target))
+    return PostureSolution(q, residual) if residual < tol else None
+
+
+def _least_norm_step(J: np.ndarray, r: np.ndarray) -> np.ndarray:
+    """The least-norm least-squares solution of J s = r (J: 2 × k), as ``lstsq`` gives it, from
+    the normal equations (a third of ``lstsq``'s cost on these small systems); ``lstsq`` itself
+    when they are singular."""
+    try:
+        if J.shape[1] >= J.shape[0]:
+            step = J.T @ np.linalg.solve(J @ J.T, r)
+        else:
+            step = np.linalg.solve(J.T @ J, J.T @ r)
+        if np.isfinite(step).all():
+            return step
+    except np.linalg.LinAlgError:
+        pass
+    return np.linalg.lstsq(J, r, rcond=None)[0]
+
+
+def _projected_gauss_newton(body: Body, target: np.ndarray, q: np.ndarray, lower: np.ndarray,
+                            upper: np.ndarray, iterations: int = 30,
+                            accuracy: float = 1e-10) -> tuple[np.ndarray, float]:
+    """Least-norm Gauss-Newton on the COM with an active set: a joint at a bound whose step
+    would leave it is frozen and the step recomputed on the others. Stops once the COM is within
+    ``accuracy`` (m) of the target; returns the posture and its COM's distance from it."""
+    lo, hi = lower.tolist(), upper.tolist()
+    for _ in range(iterations):
+        com, J = body.com_jacobian(q)
+        r = target - com
+        rr = float(r @ r)
+        if rr < accuracy * accuracy:
+            return q, rr ** 0.5
+        step = _least_norm_step(J, r)
+        trial = q + step
+        if all(a <= b <= c for a, b, c in zip(lo, trial.tolist(), hi)):
+            q = trial  # inside the bounds: no joint to freeze, nothing to clip
+            continue
         free = np.ones(3, dtype=bool)
-        step = np.zeros(3)
-        for _ in range(3):
-            step[:] = 0.0
-            step[free] = np.linalg.lstsq(J[:, free], r, rcond=None)[0]
-            trial = q + step
+        for _ in range(2):  # at most three steps, as many joints
             blocked = free & (((trial < lower) & (q <= lower + 1e-12)) | ((trial > upper) & (q >= upper - 1e-12)))
             if not blocked.any() or blocked.sum() == free.sum():
                 break
             free &= ~blocked
+            step[:] = 0.0
+            step[free] = _least_norm_step(J[:, free], r)
+            trial = q + step
         new = np.clip(q + step, lower, upper)
         if np.array_equal(new, q):
             break
         q = new
-    return q
+    return q, float(np.linalg.norm(target - body.com(q)))
 
 
 def check_reachable(body: Body, times: np.ndarray, targets: np.ndarray, lower: np.ndarray,
@@ -106,8 +154,8 @@ def check_reachable(body: Body, times: np.ndarray, targets: np.ndarray, lower: n
     """
     q = np.clip(q_start, lower, upper)
     for t, target in zip(times, targets):
-        q = _projected_gauss_newton(body, target, q, lower, upper)
-        err = float(np.linalg.norm(target - body.com(q)))
+        # to 1 % of the tolerance: enough to tell, and a warm start close enough for the next
+        q, err = _projected_gauss_newton(body, target, q, lower, upper, accuracy=0.01 * tol)
         if err > tol:  # the warm start may sit on a branch that stalls: search from other seeds too
             best = closest_posture(body, target, lower, upper, guesses=(q,))
             q, err = best.q, best.residual
