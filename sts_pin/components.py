@@ -53,8 +53,11 @@ class ComSource:
         self._empty = np.empty(0)
 
     def evaluate(self, t, x, u):
+        return self._empty, self.output_signals(t, x, u)
+
+    def output_signals(self, t, x, u):
         cx, cy, vx, vy = self.trajectory(t)
-        return self._empty, {"comb.position": np.array([cx, cy]), "comb.velocity": np.array([vx, vy])}
+        return {"comb.position": np.array([cx, cy]), "comb.velocity": np.array([vx, vy])}
 
     def partials(self, t, x, u) -> Partials:
         return Partials()

@@ -87,7 +87,7 @@ class System:
                 known.add(y)
         self._order = [(c, self.layout.slices[c.name]) for c in self.components]
         self._outputs = [(getattr(c, "output_signals", None) or (lambda t, x, u, c=c: c.evaluate(t, x, u)[1]), s)
-                         for c, s in self._order]
+                         for c, s in self._order if c.outputs]  # the others add no signal
         self._state_items = list(self._state_signals.items())
         self._linear_items = list(self._linear_signals.items())
         self.n_rhs = 0
