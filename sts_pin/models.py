@@ -48,7 +48,7 @@ class ModelV:
 
     def torque(self, q, v, comb, comb_vel, t=0.0):
         """Joint torques (N m) acting on model-V, and the PD force T_d (N)."""
-        tau, force = self._torque_values(q, v, comb, comb_vel, t)
+        tau, force = self._torque_values(*(np.asarray(a, dtype=float) for a in (q, v, comb, comb_vel)), t)
         return np.array(tau), np.array(force)
 
     def _torque_values(self, q, v, comb, comb_vel, t):
@@ -112,9 +112,10 @@ class ModelA:
 
     def net_torque(self, q, v, tau_pid) -> np.ndarray:
         """Net joint torque (eq 29-31): τ_CR − R_phys ω_A + cushion, N m."""
-        return np.array(self._net_torque_values(q.tolist(), v.tolist(), tau_pid.tolist()))
+        return np.array(self._net_torque_values(*(np.asarray(a, dtype=float).tolist() for a in (q, v, tau_pid))))
 
     def _net_torque_values(self, q: list, v: list, tau_pid: list) -> list[float]:
+        """:meth:`net_torque` of lists of floats, per joint (numpy's order of operations)."""
         cushion = self.cushion.torque_values(q, v)
         return [tp - d * w + c for tp, d, w, c in zip(tau_pid, self._damping, v, cushion)]
 
