@@ -1,12 +1,13 @@
 """Throughput of whole runs and the rhs against its own Pinocchio floor, in one process:
-``python benchmarks/bench_throughput.py [--cases N] [--repeats N] [--out FILE]``.
+``python benchmarks/bench_throughput.py [--cases N] [--repeats N] [--no-sweep] [--out FILE]``.
 
 - rhs: median µs per ``System.rhs`` call at 40 states of a default run, and the time of the
   Pinocchio calls that those rhs calls make (recorded, then replayed alone): their ratio is the
   Python overhead around Pinocchio (target ≤ 3).
 - one run: median of build (system, static start, reachability check), solve and labelling
   (outputs on the grid, peaks and events on the dense output).
-- throughput: cases per second of a sweep of N default 4 s runs with 1 and 2 local workers.
+- throughput: cases per second of a sweep of N default 4 s runs with 1 and 2 local workers
+  (``--no-sweep``: skipped).
 
 Prints the machine and versions with the figures and writes them as JSON to ``--out`` (default
 ``benchmarks/results/bench_throughput-<UTC time>.json``, git-ignored).
@@ -116,9 +117,11 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cases", type=int, default=16)
     parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--no-sweep", action="store_true", help="skip the sweep (throughput)")
     parser.add_argument("--out", type=Path, default=None)
     args = parser.parse_args()
-    report = {"machine": machine(), "one_run": one_run(args.repeats), "throughput": throughput(args.cases)}
+    report = {"machine": machine(), "one_run": one_run(args.repeats),
+              "throughput": None if args.no_sweep else throughput(args.cases)}
     r, th = report["one_run"], report["throughput"]
     m = report["machine"]
     print(f"{m['cpu']}, {m['cores']} cores; python {m['python']}, numpy {m['numpy']}, "
@@ -128,11 +131,12 @@ def main() -> None:
           f"(build + label) / solve = {r['build_plus_label_over_solve']:.2f}")
     print(f"rhs {r['rhs']['rhs_us']:.1f} us per call, its {r['rhs']['pinocchio_calls_per_rhs']:.0f} "
           f"Pinocchio calls {r['rhs']['pinocchio_us']:.1f} us: ratio {r['rhs']['ratio']:.2f}")
-    for w in (1, 2):
+    for w in (1, 2) if th else ():
         t = th[f"{w}_workers"]
         print(f"sweep of {args.cases} default runs, {w} worker(s): {t['wall_s']:.1f} s, "
               f"{t['cases_per_s']:.2f} cases/s")
-    print(f"scaling 1 -> 2 workers: {th['scaling']:.2f}x")
+    if th:
+        print(f"scaling 1 -> 2 workers: {th['scaling']:.2f}x")
     out = args.out or RESULTS / ("bench_throughput-" + datetime.datetime.now(datetime.timezone.utc)
                                  .strftime("%Y%m%dT%H%M%SZ") + ".json")
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -54,6 +54,7 @@ class Observer:
         if want_torques:
             tau_pid, tau_net, tau_subject, tau_assist = (np.zeros((n, 3)) for _ in range(4))
             subject, device = system.subject_torque_signal, system.has("assist")
+            wanted = ("model_a.pid.torque", system.torque_signal, subject) + (("assist.torque",) if device else ())
         if want_comb:
             comb = np.empty((n, 2))
         if want_com_v:
@@ -83,7 +84,7 @@ class Observer:
                     c_a, J_a, _ = ma.body.com_jacobian(ca)
                     com_a[k], com_a_vel[k] = c_a, J_a @ cva
                 if want_torques:
-                    sig = system.signals(tk, X[:, k])
+                    sig = system.signals(tk, X[:, k], wanted)
                     tau_pid[k], tau_drive = sig["model_a.pid.torque"], sig[torque_signal]
                     tau_subject[k] = sig[subject]
                     tau_net[k] = ma.net_torque(qa[k], va[k], tau_drive)
@@ -101,7 +102,7 @@ class Observer:
                 com_a[k], com_a_vel[k] = c_a, J_a @ v
             if want_torques:
                 # the drive of model-A: the PID torque, or the muscles' torque in a run with muscles
-                sig = system.signals(tk, X[:, k])
+                sig = system.signals(tk, X[:, k], wanted)
                 tau_pid[k], tau_drive = sig["model_a.pid.torque"], sig[torque_signal]
                 tau_subject[k] = sig[subject]
                 if device:

@@ -86,8 +86,10 @@ class System:
                     raise ValueError(f"signal {y!r} is produced twice")
                 known.add(y)
         self._order = [(c, self.layout.slices[c.name]) for c in self.components]
-        self._outputs = [(getattr(c, "output_signals", None) or (lambda t, x, u, c=c: c.evaluate(t, x, u)[1]), s)
-                         for c, s in self._order if c.outputs]  # the others add no signal
+        self._producers = [c for c in self.components if c.outputs]  # the others add no signal
+        self._outputs = [(getattr(c, "output_signals", None) or (lambda t, x, u, c=c: c.evaluate(t, x, u)[1]),
+                          self.layout.slices[c.name]) for c in self._producers]
+        self._needed: dict[tuple[str, ...], list] = {}
         self._state_items = list(self._state_signals.items())
         self._linear_items = list(self._linear_signals.items())
         self.n_rhs = 0
@@ -151,12 +153,25 @@ class System:
         self.n_rhs += 1
         return self._evaluate(t, x)[0]
 
-    def signals(self, t: float, x: np.ndarray) -> dict[str, np.ndarray]:
-        """Every named signal at (t, x), e.g. ``model_a.pid.torque``."""
+    def signals(self, t: float, x: np.ndarray, names: tuple[str, ...] | None = None) -> dict[str, np.ndarray]:
+        """Every named signal at (t, x), e.g. ``model_a.pid.torque``; with ``names``, those and
+        whatever they are computed from only (the observer's path)."""
         sig = self._state_values(x)
-        for out, s in self._outputs:
+        for out, s in self._outputs if names is None else self._outputs_for(names):
             sig.update(out(t, x[s], sig))
         return sig
+
+    def _outputs_for(self, names: tuple[str, ...]) -> list:
+        """The output functions (in order) that the signals ``names`` need, directly or not."""
+        cached = self._needed.get(names)
+        if cached is None:
+            wanted, keep = set(names), []
+            for comp, item in zip(reversed(self._producers), reversed(self._outputs)):
+                if wanted & set(comp.outputs):
+                    keep.append(item)
+                    wanted |= set(comp.inputs)
+            cached = self._needed[names] = keep[::-1]
+        return cached
 
     def jacobian(self, t: float, x: np.ndarray) -> np.ndarray:
         """∂(rhs)/∂x, chained from each component's own partials."""
