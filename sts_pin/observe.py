@@ -74,8 +74,8 @@ class Observer:
         trajectory, torque_signal = system.trajectory, system.torque_signal
         if want_comb:
             comb[:] = trajectory.sample(t)[:, :2]
-        for k in range(n):
-            tk = float(t[k])
+        body_v, body_a = mv.body, ma.body
+        for k, tk in enumerate(t.tolist()):
             if compliant:
                 ca, cva = xa[k, :half], xa[k, half:]
                 if want_com_v:
@@ -96,10 +96,10 @@ class Observer:
                 continue
             q, v = qa[k], va[k]
             if want_com_v:
-                com_v[k] = mv.body.com(qv[k])
+                com_v[k] = body_v.com(qv[k])
             if want_com_a:
-                c_a, J_a = ma.body.com_jacobian(q)
-                com_a[k], com_a_vel[k] = c_a, J_a @ v
+                cx, cy, J_a = body_a.com_values(q)
+                com_a[k], com_a_vel[k] = (cx, cy), J_a @ v
             if want_torques:
                 # the drive of model-A: the PID torque, or the muscles' torque in a run with muscles
                 sig = system.signals(tk, X[:, k], wanted)
@@ -109,7 +109,7 @@ class Observer:
                     tau_assist[k] = sig["assist.torque"]
             if want_reactions:  # net torque, seat force and acceleration in one pass
                 tau_net[k], seat_force[k], acc = ma.observe(q, v, tau_drive)
-                forces, moment[k] = ma.body.reaction_forces(q, v, acc, seat_force[k])
+                forces, moment[k] = body_a.reaction_forces(q, v, acc, seat_force[k])
                 joint_forces[k], grf[k] = forces.ravel(), forces[3]
                 continue
             if want_torques:
