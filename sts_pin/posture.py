@@ -154,8 +154,8 @@ def check_reachable(body: Body, times: np.ndarray, targets: np.ndarray, lower: n
     """
     q = np.clip(q_start, lower, upper)
     for t, target in zip(times, targets):
-        # to 1 % of the tolerance: enough to tell, and a warm start close enough for the next
-        q, err = _projected_gauss_newton(body, target, q, lower, upper, accuracy=0.01 * tol)
+        # to a tenth of the tolerance: enough to tell, and a warm start close enough for the next
+        q, err = _projected_gauss_newton(body, target, q, lower, upper, accuracy=0.1 * tol)
         if err > tol:  # the warm start may sit on a branch that stalls: search from other seeds too
             best = closest_posture(body, target, lower, upper, guesses=(q,))
             q, err = best.q, best.residual
