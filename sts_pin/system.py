@@ -230,9 +230,9 @@ class System:
 
     def limit_margin(self, t: float, x: np.ndarray) -> float:
         """1 − the largest cushion deformation fraction of both models; 0 at a maximum deformation."""
-        fv = self.model_v.cushion.fraction(self.state_signal(x, "model_v.q"))
-        fa = self.model_a.cushion.fraction(self.state_signal(x, "model_a.q"))
-        return 1.0 - max(fv.max(), fa.max())
+        fv = self.model_v.cushion.largest_fraction(self.state_signal(x, "model_v.q"))
+        fa = self.model_a.cushion.largest_fraction(self.state_signal(x, "model_a.q"))
+        return 1.0 - max(fv, fa)
 
     def worst_cushion(self, x: np.ndarray) -> tuple[str, str, float]:
         """(model name, joint, fraction) of the most deformed cushion."""

@@ -46,6 +46,20 @@ class Cushion:
         """|θ_d| as a fraction of the maximum permissible deformation."""
         return np.abs(self.deformation(theta)) / self.max_deformation
 
+    def largest_fraction(self, theta: np.ndarray) -> float:
+        """``fraction(theta).max()`` of one posture (three angles), in floats: the solve's event
+        function calls it at every step."""
+        fractions = [abs(d) / m for d, m in zip(self._deformations(theta.tolist()), self._max_deformation)]
+        if not all(f == f for f in fractions):
+            return float("nan")  # as numpy's max
+        return max(fractions)
+
+    def _deformations(self, theta: list[float]) -> list[float]:
+        """:meth:`deformation` of three floats (the same numbers: th − th is 0 inside the limits,
+        and NaN for NaN, as numpy's)."""
+        return [th - hi if th > hi else (th - lo if th < lo else th - th)
+                for th, lo, hi in zip(theta, self._lower, self._upper)]
+
     def shape(self, r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """f(r) = r²/(1 − r²) (eq 19-20) continued by its tangent past ``tangent_from``; and f'(r)."""
         inner = np.minimum(r, self._r0)
@@ -68,8 +82,7 @@ class Cushion:
         numpy costs about 1 µs per call on three elements, several times this arithmetic, so
         the joints go one by one in floats: the same operations in the same order as
         :meth:`torque_and_partials` (so the same numbers, bit for bit)."""
-        d = [th - hi if th > hi else (th - lo if th < lo else 0.0)
-             for th, lo, hi in zip(theta, self._lower, self._upper)]
+        d = self._deformations(theta)
         if d[0] == 0.0 and d[1] == 0.0 and d[2] == 0.0:
             return [0.0, 0.0, 0.0]
         c2, r0, tau = self.stiffness, self._r0, []
