@@ -99,11 +99,19 @@ class Cushion:
 
     def torque_and_partials(self, theta: np.ndarray, omega: np.ndarray):
         """Cushion torque (N m) and its diagonal partials ∂τ/∂θ (N m/rad), ∂τ/∂ω (N m s/rad)."""
-        d = self.deformation(theta)
-        sign = np.sign(d)
-        f, df = self.shape(np.abs(d) / self.max_deformation)
-        into = (d * omega >= 0.0) * self.damping  # R2 acts only while moving into the limit
-        tau = -self.stiffness * f * sign - into * f * omega
-        dtau_dtheta = -(self.stiffness + into * omega * sign) * df / self.max_deformation
-        dtau_domega = -into * f
-        return tau, dtau_dtheta, dtau_domega
+        tau, dq, dv = [], [], []
+        c2, r0 = self.stiffness, self._r0
+        theta, omega = np.asarray(theta, dtype=float).tolist(), np.asarray(omega, dtype=float).tolist()
+        for di, w, dmax in zip(self._deformations(theta), omega, self._max_deformation):
+            sign = 1.0 if di > 0.0 else (-1.0 if di < 0.0 else di)  # np.sign
+            r = abs(di) / dmax
+            if r > r0:  # the tangent continuation (see shape)
+                f, df = self._f0 + self._df0 * (r - r0), self._df0
+            else:
+                g = 1.0 - r * r
+                f, df = r * r / g, 2.0 * r / (g * g)  # numpy's ** 2 of an array is g * g
+            into = self.damping if di * w >= 0.0 else 0.0  # R2 acts only while moving into the limit
+            tau.append(-c2 * f * sign - into * f * w)
+            dq.append(-(c2 + into * w * sign) * df / dmax)
+            dv.append(-into * f)
+        return np.array(tau), np.array(dq), np.array(dv)
