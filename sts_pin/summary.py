@@ -41,9 +41,19 @@ class Analysis:
             self.t = np.linspace(sol.t_steps[0], sol.t_steps[-1], MAX_ANALYSIS_POINTS)
             y = sol.dense(self.t)
         self.out = observer.series(self.t, y)
+        self._samples: dict[float, object] = {}
+
+    def _at(self, t: float):
+        """The outputs at one time of the dense output, kept: searches for peaks that share a
+        bracket (e.g. the reactions of all joints) start at the same times."""
+        t = float(t)
+        sample = self._samples.get(t)
+        if sample is None:
+            sample = self._samples[t] = self.observer.at(t, self.dense(t))
+        return sample
 
     def _value(self, fn, t: float) -> float:
-        return float(fn(self.observer.at(t, self.dense(t)))[0])
+        return float(fn(self._at(t))[0])
 
     def peak(self, fn, largest: bool = True) -> tuple[float, float]:
         """(value, time) of the channel's maximum (``largest``) or minimum."""
@@ -64,8 +74,7 @@ class Analysis:
     def _bisect(self, pred, t_false: float, t_true: float) -> float:
         while t_true - t_false > _TIME_TOL:
             mid = 0.5 * (t_false + t_true)
-            x = self.dense(mid)
-            if bool(pred(self.observer.at(mid, x))[0]):
+            if bool(pred(self._at(mid))[0]):
                 t_true = mid
             else:
                 t_false = mid
@@ -79,7 +88,7 @@ class Analysis:
             return None
         k = int(hits[0])
         if k == 0 or self.t[k - 1] < after:
-            if k > 0 and not bool(pred(self.observer.at(after, self.dense(after)))[0]):
+            if k > 0 and not bool(pred(self._at(after))[0]):
                 return self._bisect(pred, after, float(self.t[k]))
             return float(self.t[k]) if k == 0 else float(after)
         return self._bisect(pred, float(self.t[k - 1]), float(self.t[k]))
