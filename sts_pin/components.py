@@ -53,8 +53,11 @@ class ComSource:
         self._empty = np.empty(0)
 
     def evaluate(self, t, x, u):
+        return self._empty, self.output_signals(t, x, u)
+
+    def output_signals(self, t, x, u):
         cx, cy, vx, vy = self.trajectory(t)
-        return self._empty, {"comb.position": np.array([cx, cy]), "comb.velocity": np.array([vx, vy])}
+        return {"comb.position": np.array([cx, cy]), "comb.velocity": np.array([vx, vy])}
 
     def partials(self, t, x, u) -> Partials:
         return Partials()
@@ -102,7 +105,10 @@ class BodyComponent:
 
     def evaluate(self, t, x, u):
         v = x[self._v]
-        acc = self.model.acceleration(x[self._q], v, *self._args(t, u))
+        args = [u[name] for name in self.inputs]
+        if self.pass_time:
+            args.append(t)
+        acc = self.model.acceleration(x[self._q], v, *args)
         return np.concatenate((v, acc)), _NO_OUTPUTS
 
     def output_signals(self, t, x, u):

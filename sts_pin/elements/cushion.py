@@ -34,6 +34,8 @@ class Cushion:
         self._r0 = r0
         self._f0 = r0 * r0 / (1.0 - r0 * r0)
         self._df0 = 2.0 * r0 / (1.0 - r0 * r0) ** 2
+        self._lower, self._upper = self.lower.tolist(), self.upper.tolist()
+        self._max_deformation = self.max_deformation.tolist()
 
     def deformation(self, theta: np.ndarray) -> np.ndarray:
         """Signed deformation θ_d beyond the limits (0 inside), rad."""
@@ -43,6 +45,20 @@ class Cushion:
     def fraction(self, theta: np.ndarray) -> np.ndarray:
         """|θ_d| as a fraction of the maximum permissible deformation."""
         return np.abs(self.deformation(theta)) / self.max_deformation
+
+    def largest_fraction(self, theta: np.ndarray) -> float:
+        """``fraction(theta).max()`` of one posture (three angles), in floats: the solve's event
+        function calls it at every step."""
+        fractions = [abs(d) / m for d, m in zip(self._deformations(theta.tolist()), self._max_deformation)]
+        if not all(f == f for f in fractions):
+            return float("nan")  # as numpy's max
+        return max(fractions)
+
+    def _deformations(self, theta: list[float]) -> list[float]:
+        """:meth:`deformation` of three floats (the same numbers: th − th is 0 inside the limits,
+        and NaN for NaN, as numpy's)."""
+        return [th - hi if th > hi else (th - lo if th < lo else th - th)
+                for th, lo, hi in zip(theta, self._lower, self._upper)]
 
     def shape(self, r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """f(r) = r²/(1 − r²) (eq 19-20) continued by its tangent past ``tangent_from``; and f'(r)."""
@@ -57,20 +73,45 @@ class Cushion:
 
     def torque(self, theta: np.ndarray, omega: np.ndarray) -> np.ndarray:
         """Cushion torque, N m (the right-hand side's path: no partials)."""
-        d = self.deformation(theta)
-        if not d.any():
-            return np.zeros(3)
-        f, _ = self.shape(np.abs(d) / self.max_deformation)
-        into = (d * omega >= 0.0) * self.damping  # R2 acts only while moving into the limit
-        return -self.stiffness * f * np.sign(d) - into * f * omega
+        return np.array(self.torque_values(np.asarray(theta, dtype=float).tolist(),
+                                           np.asarray(omega, dtype=float).tolist()))
+
+    def torque_values(self, theta: list[float], omega: list[float]) -> list[float]:
+        """:meth:`torque` of three Python floats per argument, as a list: the rhs's path.
+
+        numpy costs about 1 µs per call on three elements, several times this arithmetic, so
+        the joints go one by one in floats: the same operations in the same order as
+        :meth:`torque_and_partials` (so the same numbers, bit for bit)."""
+        d = self._deformations(theta)
+        if d[0] == 0.0 and d[1] == 0.0 and d[2] == 0.0:
+            return [0.0, 0.0, 0.0]
+        c2, r0, tau = self.stiffness, self._r0, []
+        for di, w, dmax in zip(d, omega, self._max_deformation):
+            r = abs(di) / dmax
+            if r > r0:
+                f = self._f0 + self._df0 * (r - r0)
+            else:
+                f = r * r / (1.0 - r * r)
+            into = self.damping if di * w >= 0.0 else 0.0  # R2 acts only while moving into the limit
+            sign = 1.0 if di > 0.0 else (-1.0 if di < 0.0 else di)
+            tau.append(-c2 * f * sign - into * f * w)
+        return tau
 
     def torque_and_partials(self, theta: np.ndarray, omega: np.ndarray):
         """Cushion torque (N m) and its diagonal partials ∂τ/∂θ (N m/rad), ∂τ/∂ω (N m s/rad)."""
-        d = self.deformation(theta)
-        sign = np.sign(d)
-        f, df = self.shape(np.abs(d) / self.max_deformation)
-        into = (d * omega >= 0.0) * self.damping  # R2 acts only while moving into the limit
-        tau = -self.stiffness * f * sign - into * f * omega
-        dtau_dtheta = -(self.stiffness + into * omega * sign) * df / self.max_deformation
-        dtau_domega = -into * f
-        return tau, dtau_dtheta, dtau_domega
+        tau, dq, dv = [], [], []
+        c2, r0 = self.stiffness, self._r0
+        theta, omega = np.asarray(theta, dtype=float).tolist(), np.asarray(omega, dtype=float).tolist()
+        for di, w, dmax in zip(self._deformations(theta), omega, self._max_deformation):
+            sign = 1.0 if di > 0.0 else (-1.0 if di < 0.0 else di)  # np.sign
+            r = abs(di) / dmax
+            if r > r0:  # the tangent continuation (see shape)
+                f, df = self._f0 + self._df0 * (r - r0), self._df0
+            else:
+                g = 1.0 - r * r
+                f, df = r * r / g, 2.0 * r / (g * g)  # numpy's ** 2 of an array is g * g
+            into = self.damping if di * w >= 0.0 else 0.0  # R2 acts only while moving into the limit
+            tau.append(-c2 * f * sign - into * f * w)
+            dq.append(-(c2 + into * w * sign) * df / dmax)
+            dv.append(-into * f)
+        return np.array(tau), np.array(dq), np.array(dv)
