@@ -209,15 +209,46 @@ def _links(value: Any, path: str) -> tuple:
     return tuple(links)
 
 
-def get_path(config: SimulationConfig, path: str) -> Any:
-    """The value at a dotted path (``body.hat.mass``)."""
+def _parent(config: SimulationConfig, keys: list[str]) -> Any:
     node: Any = config
-    for key in path.split("."):
+    for key in keys:
         if isinstance(node, BodyParameters) and key in LINKS:
             node = node.link(key)
         else:
             node = getattr(node, key)
     return node
+
+
+def get_path(config: SimulationConfig, path: str) -> Any:
+    """The value at a dotted path (``body.hat.mass``), or one element of a tuple by name
+    (``model_a.pid.kp[knee]``, ``model_a.muscles.max_isometric_force[tib_ant]``)."""
+    keys = path.split(".")
+    element = _ELEMENT.fullmatch(keys[-1])
+    if element is None:
+        return _parent(config, keys)
+    name, index = element.groups()
+    parent = _parent(config, keys[:-1])
+    names = element_names(parent, name)
+    if index not in names:
+        raise ParameterError(f"{path}: unknown element {index!r}; "
+                             f"{'.'.join(keys[:-1] + [name])} has {', '.join(names) or 'no elements'}")
+    return getattr(parent, name)[names.index(index)]
+
+
+def element_names_at(config: SimulationConfig, path: str) -> tuple[str, ...]:
+    """Names of the elements of the tuple at ``path`` (joints or muscles), () if none."""
+    keys = path.split(".")
+    return element_names(_parent(config, keys[:-1]), keys[-1])
+
+
+def is_path(path: str) -> bool:
+    """A settable parameter path: a leaf, or one element of a tuple leaf (``kp[knee]``)."""
+    paths = leaf_paths()
+    if path in paths:
+        return True
+    keys = path.split(".")
+    element = _ELEMENT.fullmatch(keys[-1])
+    return element is not None and ".".join(keys[:-1] + [element.group(1)]) in paths
 
 
 def set_path(config: SimulationConfig, path: str, value: Any) -> SimulationConfig:

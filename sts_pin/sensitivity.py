@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from .params import JOINTS, ParameterError, SimulationConfig
-from .paramtree import get_path, leaf_paths
+from .paramtree import element_names_at, get_path, is_path
 from .sweep import Sweep, column, read_runs, run_sweep
 
 PARAMETERS = ("model_a.pid.kp", "model_a.pid.kd", "model_a.pid.ki", "model_a.physiological_damping",
@@ -33,14 +33,15 @@ METRICS = {"knee_net_max_N_m": "peak knee extension torque",
 def _perturbations(base: SimulationConfig, parameters, step: float):
     labels, cases = [], [{}]
     for path in parameters:
-        if path not in leaf_paths():
+        if not is_path(path):
             raise ParameterError(f"--param {path}: unknown parameter path")
         value = get_path(base, path)
         parts = list(enumerate(value)) if isinstance(value, tuple) else [(None, value)]
+        names = element_names_at(base, path) if isinstance(value, tuple) else ()
         for i, v in parts:
             if not isinstance(v, float) or v == 0.0:
                 continue  # ∂ln y/∂ln p needs a non-zero number
-            label = path if i is None else f"{path}[{JOINTS[i] if len(value) == 3 else i}]"
+            label = path if i is None else f"{path}[{names[i] if names else i}]"
             for sign in (1, -1):
                 new = v * (1 + sign * step)
                 if i is None:

@@ -42,7 +42,7 @@ from typing import Any, Callable
 import numpy as np
 
 from .params import JOINTS, ParameterError, SimulationConfig
-from .paramtree import from_dict, from_toml, get_path, leaf_paths, set_path, to_toml
+from .paramtree import from_dict, from_toml, get_path, is_path, set_path, to_toml
 
 STATUS_COLUMNS = ["case", "key", "status", "error"]
 
@@ -68,6 +68,12 @@ def metric_row(summary: dict) -> dict[str, Any]:
     row["cop_behind_heel_m"] = (max(0.0, cop["max_cop_x_m"] - cop["foot_heel_x_m"])
                                 if cop["max_cop_x_m"] is not None else None)
     row["completed"] = summary["outcome"]["completed"]
+    # nine-muscle runs: the demand beyond the muscles (supplied by the reserves, if on)
+    shortfall = (summary.get("muscles") or {}).get("shortfall") or {}
+    for joint in JOINTS:
+        s = shortfall.get(joint)
+        row[f"{joint}_muscle_shortfall_peak_N_m"] = s["peak_N_m"] if s else None
+        row[f"{joint}_muscle_shortfall_s"] = sum(b - a for a, b in s["intervals"]) if s else None
     for key in ("nfev", "njev", "steps"):
         row[f"solver_{key}"] = summary["solver"].get(key)
     return row
@@ -162,7 +168,7 @@ class Sweep:
             paths, cases = _latin_hypercube(data["sample"], base)
         sweep = cls(base, cases, paths)
         for p in paths:  # every path exists and every value is valid (fail before running)
-            if p not in leaf_paths():
+            if not is_path(p):
                 raise ParameterError(f"{p}: unknown parameter path")
         for case in cases:
             config = base

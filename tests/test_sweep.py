@@ -118,3 +118,33 @@ def test_sensitivity_signs(tmp_path):
     assert table["body.hat.mass"]["knee_net_max_N_m"] > 0.5  # a heavier trunk loads the knee
     for name in ("sensitivity.csv", "sensitivity.md", "tornado_knee_net_max_N_m.png"):
         assert (tmp_path / name).stat().st_size > 0
+
+
+def test_sweep_over_one_element_by_name(tmp_path):
+    """A grid over one joint's gain and one muscle's strength (element paths); the nine-muscle
+    runs report their shortfall per joint, and a stronger tib_ant needs less ankle reserve."""
+    path = tmp_path / "sweep.toml"
+    path.write_text('[base]\nmuscles = "hill"\nsolver = { t_end = 1.2 }\n[grid]\n'
+                    '"model_a.muscles.max_isometric_force[tib_ant]" = [2116.818162, 4000.0]\n'
+                    '"model_a.pid.kp[knee]" = [4e4]\n')
+    rows = read_runs(run_sweep(Sweep.from_toml(path), tmp_path / "out", 1, progress=False))
+    assert [r["status"] for r in rows] == ["ok", "ok"]
+    weak, strong = (float(r["ankle_muscle_shortfall_peak_N_m"]) for r in rows)
+    assert weak > 50.0 and strong < weak - 30.0
+    assert float(rows[0]["ankle_muscle_shortfall_s"]) > float(rows[1]["ankle_muscle_shortfall_s"])
+    bad = tmp_path / "bad.toml"
+    bad.write_text('[grid]\n"model_a.muscles.max_isometric_force[tibia]" = [1.0]\n')
+    with pytest.raises(ParameterError, match=r"\[tibia\]: unknown element"):
+        Sweep.from_toml(bad)
+
+
+def test_sensitivity_to_one_element_names_it():
+    from sts_pin.params import SimulationConfig
+    from sts_pin.sensitivity import _perturbations
+
+    labels, cases = _perturbations(SimulationConfig(muscles="hill"),
+                                   ["model_a.muscles.max_isometric_force[soleus]", "model_a.pid.kd"], 0.05)
+    assert labels == ["model_a.muscles.max_isometric_force[soleus]", "model_a.pid.kd[ankle]",
+                      "model_a.pid.kd[knee]", "model_a.pid.kd[hip]"]
+    soleus = SimulationConfig().model_a.muscles.max_isometric_force[7]
+    assert cases[1] == {"model_a.muscles.max_isometric_force[soleus]": pytest.approx(soleus * 1.05)}
