@@ -49,8 +49,8 @@ CENTRE = {j: math.radians(sum(r) / 2) for j, r in RANGE_DEG.items()}
 MUSCLES = ("glut_max2", "psoas", "semimem", "rect_fem", "bifemsh", "vas_int", "med_gas",
            "soleus", "tib_ant")
 DEGREE = {1: 8, 2: 7}
-MOMENT_ARM_WEIGHT = 0.1
 """Total polynomial degree by the number of joints spanned."""
+MOMENT_ARM_WEIGHT = 0.1
 
 
 def coordinate(joint: str, theta: float) -> float:

@@ -35,6 +35,8 @@ def record_muscles(system, time: np.ndarray, states: np.ndarray, tau_pid: np.nda
     if geometry is not None:          # the joint ranges the lengths were fitted over
         lo, hi = geometry.range[:, 0], geometry.range[:, 1]
         out["outside_fit"] = (q < lo) | (q > hi)
+        out["fit_range_deg"] = {j: (float(np.degrees(a)), float(np.degrees(b)))
+                                for j, a, b in zip(JOINTS, lo, hi)}
     return out
 
 
@@ -89,8 +91,10 @@ def muscle_summary(rec: dict | None, time: np.ndarray) -> dict | None:
             joint: intervals(time, rec["outside_fit"][:, j]) for j, joint in enumerate(JOINTS)}
         out["outside_geometry_fit"]["note"] = (
             "times when a joint angle lies outside the range the musculotendon lengths were "
-            "fitted over (sts_pin/data; OpenSim's own coordinate range ends at hip 120 deg): "
-            "lengths and moment arms there are polynomial extrapolations")
+            "fitted over (sts_pin/data: " + ", ".join(
+                f"{j} {a:g} to {b:g} deg" for j, (a, b) in rec["fit_range_deg"].items())
+            + "; the .osim's own hip range ends at 120 deg): lengths and moment arms there are "
+            "polynomial extrapolations")
     return out
 
 
