@@ -143,12 +143,7 @@ class HillMuscles:
         return rate, {"muscles.torque": tau}
 
     def output_signals(self, t, a, u):
-        m = self.mechanics(u[_Q], u[_V], derivative=False)
-        tau = m["R"].T @ self.forces(a, m)
-        if self.reserves:
-            G, b = self.allocation_problem(m, u[_DEMAND])
-            tau = tau + (b - G @ self.rule.solve(G, b)[0])
-        return {"muscles.torque": tau}
+        return self.evaluate(t, a, u)[1]     # the lean rhs path (the rule is needed anyway)
 
     def reserve_partials(self, G, e, dG, db, de, de_dd):
         """Partials of the reserve torque b − G e along the directions of (dG, db, de), 3 × P,
