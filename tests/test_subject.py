@@ -85,3 +85,16 @@ def test_muscles_scale_with_the_subject():
     np.testing.assert_allclose(big_m["vn"], small_m["vn"], rtol=1e-12, atol=1e-15)
     tau = lambda m: m["R"].T * (m["active"] + m["passive"])     # per muscle, at full activation
     np.testing.assert_allclose(tau(big_m), tau(small_m) * km * kl, rtol=1e-12, atol=1e-9)
+
+
+def test_scaled_subject_with_nine_muscles_needs_the_same_relative_reserves():
+    """A 1.55 m, 50 kg subject with the nine muscles rises like the thesis's: the reserves it
+    needs, per unit of M·H, are those of the reference subject within 10 %."""
+    config = SimulationConfig(muscles="hill")
+    ref = sts_pin.simulate(config).summary
+    small = sts_pin.simulate(scale_subject(config, 1.55, 50.0)).summary
+    factor = (50.0 / 72.6) * (1.55 / 1.72)
+    assert small["outcome"]["completed"] and small["max_com_tracking_error_m"] < 0.02
+    for joint in ("ankle", "knee", "hip"):
+        want = ref["muscles"]["reserve"][joint]["peak_N_m"] * factor
+        assert small["muscles"]["reserve"][joint]["peak_N_m"] == pytest.approx(want, rel=0.1), joint
