@@ -21,7 +21,7 @@ import sts_pin
 from sts_pin.simulate import build, solve
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_solve import RESULTS, machine  # noqa: E402
+from bench_solve import RESULTS, machine, machine_text  # noqa: E402
 
 
 def measure(joints: str, repeats: int) -> dict:
@@ -47,8 +47,7 @@ def main(argv=None) -> int:
     rows = [measure(mode, args.repeats) for mode in ("rigid", "compliant")]
     ratio = rows[1]["median_solve_s"] / rows[0]["median_solve_s"]
     info = machine()
-    print(f"{info['cpu']} ({info['usable_cores']} usable cores), python {info['python']}, "
-          f"numpy {info['numpy']}, scipy {info['scipy']}, pinocchio {info['pinocchio']}")
+    print(machine_text(info))
     print(f"{'joints':10s} {'states':>6s} {'solve s':>8s} {'nfev':>6s} {'njev':>5s} {'steps':>6s} "
           f"{'us/rhs':>7s} {'us/jac':>7s}")
     for r in rows:

@@ -26,7 +26,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_solve import RESULTS, machine  # noqa: E402
+from bench_solve import RESULTS, machine, machine_text  # noqa: E402
 
 import sts_pin
 from sts_pin.params import MUSCLE_MODELS
@@ -84,8 +84,9 @@ def main() -> None:
         r["method"] = (base if m == "none" else muscled).solver.method
     ref = rows[0]["median_solve_s"]
     info = machine()
+    print(machine_text(info))
     print(f"{args.config or 'default'} motion, {base.solver.t_end:g} s, rtol = atol = "
-          f"{base.solver.rtol:g}, median of {args.repeats} solves; {info}")
+          f"{base.solver.rtol:g}, median of {args.repeats} solves")
     print(f"{'muscles':15s} {'method':>6s} {'states':>6s} {'solve s':>8s} {'x none':>7s} {'nfev':>6s} "
           f"{'njev':>5s} {'us/rhs':>7s} {'us/jac':>7s}  note")
     for r in rows:

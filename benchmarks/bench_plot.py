@@ -20,7 +20,7 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_solve import RESULTS, machine  # noqa: E402
+from bench_solve import RESULTS, machine, machine_text  # noqa: E402
 
 
 def _wall(argv: list[str]) -> float:
@@ -75,9 +75,7 @@ def main(argv=None) -> int:
             if times["build"]:
                 rows.append({"figure": name, **{k: statistics.median(v) for k, v in times.items()}})
 
-    print(f"machine: {info['cpu']}, {info['cores']} cores ({info['usable_cores']} usable), {info['os']}")
-    print(f"versions: python {info['python']}, numpy {info['numpy']}, scipy {info['scipy']}, "
-          f"pinocchio {info['pinocchio']}, matplotlib {matplotlib.__version__}")
+    print(f"{machine_text(info)}, matplotlib {matplotlib.__version__}")
     print(f"sts-pin plot (default run, {2 * len(rows)} files): {command:.2f} s wall, of which "
           f"imports {imports:.2f} s (medians of {args.repeats})")
     print(f"{'figure':12s} {'build s':>8s} {'png s':>7s} {'svg s':>7s}  (CPU s, medians)")

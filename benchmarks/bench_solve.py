@@ -74,6 +74,13 @@ def machine() -> dict:
             "pinocchio": pinocchio.__version__, "sts_pin": metadata.version("sts_pin")}
 
 
+def machine_text(info: dict) -> str:
+    """The machine and versions of :func:`machine` as two printable lines."""
+    return (f"machine: {info['cpu']}, {info['cores']} cores ({info['usable_cores']} usable), {info['os']}\n"
+            f"versions: python {info['python']}, numpy {info['numpy']}, scipy {info['scipy']}, "
+            f"pinocchio {info['pinocchio']}")
+
+
 def _default_out() -> Path:
     stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y%m%dT%H%M%SZ")
     return RESULTS / f"bench_solve-{stamp}.json"
@@ -113,9 +120,7 @@ def main(argv=None) -> int:
                 "us_per_jacobian": us_per_call(system.jacobian, 2.0, x_mid, number=500),
                 "max_angle_error_deg": float(np.abs(q - q_ref).max()),
             })
-    print(f"machine: {info['cpu']}, {info['cores']} cores ({info['usable_cores']} usable), {info['os']}")
-    print(f"versions: python {info['python']}, numpy {info['numpy']}, scipy {info['scipy']}, "
-          f"pinocchio {info['pinocchio']}")
+    print(machine_text(info))
     print(f"default 4 s run (seat on, rtol = atol = 1e-6), median of {args.repeats} solves")
     print(f"{'method':6s} {'jacobian':17s} {'solve s':>8s} {'nfev':>6s} {'njev':>5s} "
           f"{'us/rhs':>7s} {'us/jac':>7s} {'err deg':>8s}")

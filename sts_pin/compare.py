@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .muscles.records import spans_text
+from .muscles.records import joint_peaks_text
 from .params import JOINTS, MUSCLE_MODELS, ParameterError, SimulationConfig
 
 TABLE7 = (
@@ -188,10 +188,7 @@ def write_outputs(runs: list[dict], directory: Path) -> None:
         if r["result"] is None or r["model"] != "hill":
             continue
         mus = r["result"].summary["muscles"]
-        short = mus["shortfall"]
-        parts = [f"{j} up to {short[j]['peak_N_m']:+.1f} N m at {short[j]['peak_time']:.2f} s "
-                 f"({spans_text(short[j]['intervals'])})"
-                 for j in JOINTS if short[j]["intervals"]]
+        parts = joint_peaks_text(mus["shortfall"], digits=1)
         how = ("supplied by the reserve actuators, so its net torques include them"
                if mus.get("reserve_actuators") else "not supplied (no reserve actuators)")
         lines += ["", f"{r['motion']} / hill: demand the nine muscles could not give, {how}: "

@@ -189,12 +189,13 @@ class CompliantHillMuscles(HillMuscles):
         A, P = self.capacity(m)
         G, b = R.T * A, demand - R.T @ P
         e = self.rule.solve(G, b)[0]
+        short = b - G @ e
         F = self.fmax * ft
         k = self.fmax * m["cos"]
         beta = self.params.fiber_damping
         capacity = k * (m["fl"] * m["fv"] + self.passive_scale * m["fpe"] + beta * m["vn"])
         return {"excitation": e, "activation": a, "fibre_length": m["lm"],
                 "fibre_velocity": m["vn"] * self.vscale, "force": F, "torque": R.T @ F,
-                "shortfall": b - G @ e, "reserve": b - G @ e if self.reserves else np.zeros(3),
+                "shortfall": short, "reserve": short if self.reserves else np.zeros(3),
                 "capacity": capacity, "normalised_fibre_length": m["ln"],
                 "tendon_length": m["lt"]}

@@ -107,17 +107,20 @@ def spans_text(spans, limit: int = 4) -> str:
     return f"{shown}, and {len(spans) - limit} more ({len(spans)} intervals, {total:.2f} s in all)"
 
 
+def joint_peaks_text(block: dict, digits: int = 0) -> list[str]:
+    """``ankle up to +91 N m at 1.02 s (0.77-1.64 s)`` for each joint of a shortfall or reserve
+    block (:func:`shortfalls`) with intervals."""
+    return [f"{joint} up to {block[joint]['peak_N_m']:+.{digits}f} N m at "
+            f"{block[joint]['peak_time']:.2f} s ({spans_text(block[joint]['intervals'])})"
+            for joint in JOINTS if block[joint]["intervals"]]
+
+
 def reserve_warning(muscles: dict | None) -> str | None:
     """One line naming each joint whose reserve actuator was used, with its peak and intervals."""
     reserve = (muscles or {}).get("reserve")
     if not reserve:
         return None
-    used = []
-    for joint in JOINTS:
-        r = reserve[joint]
-        if r["intervals"]:
-            used.append(f"{joint} up to {r['peak_N_m']:+.0f} N m at {r['peak_time']:.2f} s "
-                        f"({spans_text(r['intervals'])})")
+    used = joint_peaks_text(reserve)
     if not used:
         return None
     return ("the muscles fell short of the PID demand and the reserve actuators supplied the rest: "
