@@ -6,7 +6,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .body import Body
-from .control.pid import JointPID
+from .control.pid import JointPID, JointPIDRate
 from .elements.assist import Assist, TorqueSum
 from .control.seat_landing import SeatLanding
 from .control.seat_plan import SeatPlan
@@ -46,20 +46,27 @@ class InitialState:
 def assemble(model_v: ModelV, model_a: ModelA, pid: JointPID, trajectory, actuator=None,
              assist=None) -> System:
     """The system in evaluation order: COMB → model-V → PID → actuator (muscles) → assistive
-    device → model-A (driven by the subject's torque plus the device's)."""
+    device → model-A (driven by the subject's torque plus the device's). An actuator with a
+    ``torque_stage`` (the anticipating muscles) splits: the stage (its torque) goes before
+    model-A, the actuator's states after it, behind the PID's rate from both accelerations."""
     torque = "model_a.pid.torque" if actuator is None else actuator.torque_output
+    staged = getattr(actuator, "torque_stage", None) is not None
     components = [ComSource(trajectory),
-                  BodyComponent(model_v, ("comb.position", "comb.velocity"), pass_time=True),
+                  BodyComponent(model_v, ("comb.position", "comb.velocity"), pass_time=True,
+                                acceleration_output=staged),
                   pid]
     if actuator is not None:
-        components.append(actuator)
+        components.append(actuator.torque_stage if staged else actuator)
     if assist is not None:
         components += [assist, TorqueSum(torque, "assist.torque")]
         torque = "model_a.torque"
-    body_a = BodyComponent(model_a, (torque,), torque_input=torque)
+    body_a = BodyComponent(model_a, (torque,), torque_input=torque, acceleration_output=staged)
     components.append(body_a)
+    if staged:
+        components += [JointPIDRate(pid), actuator]
     # states laid out as model-V, model-A, PID, actuator (the evaluation order differs)
-    return System(components, layout_order=components[:2] + [body_a, pid] + components[3:-1])
+    rest = [c for c in components[3:] if c is not body_a]
+    return System(components, layout_order=components[:2] + [body_a, pid] + rest)
 
 
 def _seat_plan(config: SimulationConfig, trajectory, seat_height: float, seat_force: float,

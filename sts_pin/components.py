@@ -78,7 +78,7 @@ class BodyComponent:
     """
 
     def __init__(self, model, inputs: tuple[str, ...], torque_input: str | None = None,
-                 pass_time: bool = False):
+                 pass_time: bool = False, acceleration_output: bool = False):
         self.model = model
         self.pass_time = pass_time
         """Also pass t, last, to the model (model-V's seat plan is a function of time)."""
@@ -86,7 +86,6 @@ class BodyComponent:
         self.state_labels = model.state_labels
         self.inputs = tuple(inputs)
         self.torque_input = torque_input
-        self.outputs = ()
         n = len(self.state_labels) // 2
         self._q, self._v = slice(0, n), slice(n, 2 * n)
         angle_map = getattr(model, "angle_map", None)
@@ -98,6 +97,10 @@ class BodyComponent:
                                   f"{self.name}.v": np.hstack([zero, angle_map])}
         self._jac = np.zeros((2 * n, 2 * n))
         self._jac[self._q, self._v] = np.eye(n)
+        self._angle_map = angle_map
+        self._acc = f"{self.name}.acceleration"
+        self.outputs = (self._acc,) if acceleration_output else ()
+        """With ``acceleration_output``: ``<name>.acceleration``, the joint accelerations, rad/s²."""
 
     def _args(self, t, u):
         args = [u[name] for name in self.inputs]
@@ -109,10 +112,17 @@ class BodyComponent:
         if self.pass_time:
             args.append(t)
         acc = self.model.acceleration(x[self._q], v, *args)
-        return np.concatenate((v, acc)), _NO_OUTPUTS
+        return np.concatenate((v, acc)), self._output(acc)
+
+    def _output(self, acc):
+        if not self.outputs:
+            return _NO_OUTPUTS
+        return {self._acc: acc if self._angle_map is None else self._angle_map @ acc}
 
     def output_signals(self, t, x, u):
-        return _NO_OUTPUTS
+        if not self.outputs:
+            return _NO_OUTPUTS
+        return self._output(self.model.acceleration(x[self._q], x[self._v], *self._args(t, u)))
 
     def partials(self, t, x, u) -> Partials:
         q, v = x[self._q], x[self._v]
@@ -124,6 +134,11 @@ class BodyComponent:
             dtau = np.zeros((jac.shape[0], 3))
             dtau[self._v] = parts[2]
             out.dx_du[self.torque_input] = dtau
+        if self.outputs:
+            D = np.eye(len(q)) if self._angle_map is None else self._angle_map
+            out.dy_dx[self._acc] = D @ jac[self._v]
+            if self.torque_input is not None:
+                out.dy_du[self._acc] = {self.torque_input: D @ parts[2]}
         return out
 
 

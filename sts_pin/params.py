@@ -465,6 +465,14 @@ class HillMuscleParameters:
     regularisation: float = 1e-3
     """ε of the excitation rule min |τ(e) − τ_demand|² + ε |e|² (N m)², per unit excitation².
     Small: the rule is then the least sum of squared excitations meeting the demand."""
+    lookahead: float = 0.015
+    """Anticipation T of the excitation rule, s (rigid tendon): the excitations are the rule's
+    for the PID demand predicted T ahead, τ_d + T dτ_d/dt, so the activations lead the demand by
+    about their own time constant (the look-ahead of computed muscle control, Thelen et al. 2003) and the activation
+    lag leaves the PID loop; dτ_d/dt = K_P ė + K_D ë + K_I e from both bodies' accelerations.
+    0: the rule acts on the demand now, which leaves a lag behind Table 6's derivative gain
+    (a nearly undamped 250 Hz mode, docs/MUSCLES.md §Speed). In [0, 0.2]; the compliant tendon
+    takes 0 only. Default τ_a."""
     reserve_actuators: bool = True
     """One ideal torque actuator per joint that supplies the demanded torque the muscles cannot
     (OpenSim's reserve actuators), N m: its torque is the rule's shortfall b − G e, recorded as
@@ -506,6 +514,7 @@ class HillMuscleParameters:
         _non_negative(f"{p}.passive_force_scale", self.passive_force_scale)
         if not isinstance(self.reserve_actuators, bool):
             raise ParameterError(f"{p}.reserve_actuators must be true or false, got {self.reserve_actuators!r}")
+        _in_range(f"{p}.lookahead", self.lookahead, 0.0, 0.2)
 
 
 @dataclass(frozen=True)

@@ -95,13 +95,15 @@ def solve(system: System, x0: np.ndarray, config: SimulationConfig) -> tuple[Sol
             raise _OutOfBudget(t, f"{s.max_wall_seconds:g} s of wall time (solver.max_wall_seconds)")
         return system.rhs(t, x)
 
+    scale = system.tolerance_scale()
+    atol = s.atol if scale is None else s.atol * scale
     options = {}
     if s.implicit and s.analytic_jacobian:
         options["jac"] = system.jacobian
     try:
         with np.errstate(all="ignore"):
             sol = solve_ivp(rhs, (0.0, float(grid[-1])), x0, method=s.method, dense_output=True,
-                            rtol=s.rtol, atol=s.atol, events=limit, **options)
+                            rtol=s.rtol, atol=atol, events=limit, **options)
     except _OutOfBudget as exc:
         hint = ("the explicit method is stepping through a stiff system: use LSODA, BDF or Radau"
                 if not s.implicit else

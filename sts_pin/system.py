@@ -95,6 +95,16 @@ class System:
         self.n_rhs = 0
         self.n_jac = 0
 
+    def tolerance_scale(self) -> np.ndarray | None:
+        """Per-state multiplier of the solver's absolute tolerance (a component's
+        ``atol_scale``, e.g. the muscle activations, dimensionless in [0, 1]); None if all 1."""
+        scale = np.ones(self.layout.size)
+        for comp in self.components:
+            own = getattr(comp, "atol_scale", None)
+            if own is not None:
+                scale[self.layout.slices[comp.name]] = own
+        return None if np.all(scale == 1.0) else scale
+
     def __getitem__(self, name: str):
         return self._by_name[name]
 

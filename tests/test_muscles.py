@@ -12,6 +12,8 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import sts_pin
+from sts_pin.muscles.anticipation import ACTIVATION_ATOL_SCALE
+from sts_pin.simulate import solve
 from sts_pin.muscles import curves
 from sts_pin.muscles.alternate_hill import AlternateHill
 from sts_pin.muscles.geometry import MuscleGeometry, load_geometry_data
@@ -365,9 +367,11 @@ def test_hill_default_run_tracks_with_reserves_that_report_the_shortfall(hill_ru
     assert s["outcome"]["completed"] and s["max_com_tracking_error_m"] < 0.02
     assert s["initial"]["static_residual"] < 1e-4
     rec = hill_run.muscles
-    assert rec["activation"].min() >= -1e-9 and rec["activation"].max() <= 1.0 + 1e-9
+    # in [0, 1] within the solver's absolute tolerance on the activations (the exact ODE stays in)
+    tol = SimulationConfig().solver.atol * ACTIVATION_ATOL_SCALE
+    assert rec["activation"].min() >= -tol and rec["activation"].max() <= 1.0 + tol
     assert rec["excitation"].min() >= 0.0 and rec["excitation"].max() <= 1.0
-    assert np.all(rec["force"] <= rec["capacity"] + 1e-9)
+    assert np.all(rec["force"] <= rec["capacity"] * (1.0 + tol) + 1e-9)
     # a tendon force is >= 0 but for De Groote's fibre damping β_d ṽ F_max cos α, which pushes a
     # little while a muscle at zero activation shortens (ṽ < 0)
     p = HillMuscleParameters()
@@ -420,12 +424,19 @@ def test_reserve_torque_is_the_shortfall_at_a_state(reserves):
     np.testing.assert_allclose(out["muscles.torque"], tau, rtol=1e-12)
 
 
-@pytest.mark.parametrize("model", ["hill", "hill-no-reserves", "alternate-hill"])
+def _hill_config(**muscles):
+    cfg = SimulationConfig(muscles="hill")
+    return cfg.replace(model_a=dataclasses.replace(
+        cfg.model_a, muscles=dataclasses.replace(cfg.model_a.muscles, **muscles)))
+
+
+@pytest.mark.parametrize("model", ["hill", "hill-no-reserves", "hill-lookahead-0", "alternate-hill"])
 def test_chained_jacobian_with_muscles_matches_finite_differences(model):
-    cfg = SimulationConfig(muscles=model.replace("-no-reserves", ""))
+    cfg = SimulationConfig(muscles=model.replace("-no-reserves", "").replace("-lookahead-0", ""))
     if model.endswith("no-reserves"):
-        cfg = cfg.replace(model_a=dataclasses.replace(
-            cfg.model_a, muscles=dataclasses.replace(cfg.model_a.muscles, reserve_actuators=False)))
+        cfg = _hill_config(reserve_actuators=False)
+    if model.endswith("lookahead-0"):
+        cfg = _hill_config(lookahead=0.0)
     system, init = sts_pin.build(cfg)
     x = init.x.copy()
     lay = system.layout
@@ -573,7 +584,7 @@ def test_gto_feedback_keeps_the_static_start_and_changes_the_rise():
 def _compliant_config(**solver):
     cfg = SimulationConfig(muscles="hill")
     return cfg.replace(model_a=dataclasses.replace(
-        cfg.model_a, muscles=dataclasses.replace(cfg.model_a.muscles, tendon="compliant")),
+        cfg.model_a, muscles=dataclasses.replace(cfg.model_a.muscles, tendon="compliant", lookahead=0.0)),
         solver=dataclasses.replace(cfg.solver, **solver))
 
 
@@ -678,3 +689,85 @@ def test_biarticular_muscles_give_torque_at_both_joints():
     a[MUSCLES.index("semimem")] = 1.0
     tau = m["R"].T @ mus.forces(a, m)
     assert tau[1] < 0 and tau[2] < 0
+
+
+# -- the anticipating excitation rule ----------------------------------------------------------------
+
+def test_gain_partials_match_the_rules_directional_partials():
+    """∂e/∂G in closed form against the allocation's own partials along each G_jm, with muscles
+    free, at 0 and at 1."""
+    from sts_pin.muscles.allocation import ExcitationRule
+    from sts_pin.muscles.anticipation import gain_partials
+    rng = np.random.default_rng(3)
+    seen = set()
+    for _ in range(20):
+        G, b = rng.normal(size=(3, 9)) * 100.0, rng.normal(size=3) * 150.0
+        rule = ExcitationRule(9, 1e-3)
+        e, free, upper, lam = rule.solve(G, b)
+        seen |= {"lower" if (~free & ~upper).any() else "", "upper" if upper.any() else ""}
+        directions = np.eye(27).reshape(27, 3, 9)
+        de_dG, de_db = rule.partials(G, b, e, free, upper, lam, directions, np.zeros((27, 3)))
+        mine_G, mine_b = gain_partials(G, e, free, lam, 1e-3)
+        np.testing.assert_allclose(mine_G, de_dG, atol=1e-9 * np.abs(de_dG).max())
+        np.testing.assert_allclose(mine_b, de_db, atol=1e-12)
+    assert {"lower", "upper"} <= seen
+
+
+@pytest.fixture(scope="module")
+def anticipating_solve():
+    cfg = SimulationConfig(muscles="hill")
+    system, init = sts_pin.build(cfg)
+    sol, stats = solve(system, init.x, cfg)
+    return system, sol, stats
+
+
+def test_pid_rate_is_the_time_derivative_of_the_pid_torque(anticipating_solve):
+    """dτ_d/dt from both accelerations against central differences of τ_d along the solution."""
+    system, sol, _ = anticipating_solve
+    for t in (0.8, 1.5, 2.6):
+        h = 1e-5
+        tau = [system.signals(s, sol.dense(s))["model_a.pid.torque"] for s in (t - h, t + h)]
+        rate = system.signals(t, sol.dense(t))["model_a.pid.torque_rate"]
+        np.testing.assert_allclose(rate, (tau[1] - tau[0]) / (2 * h), rtol=2e-3, atol=5.0)
+        assert np.abs(rate).max() > 50.0
+
+
+def _oscillatory_modes(system, t, x):
+    lam = np.linalg.eigvals(system.jacobian(t, x))
+    fast = lam[np.abs(lam.imag) > 200.0]
+    return fast, -fast.real / np.abs(fast)
+
+
+def test_anticipation_removes_the_ringing_mode_of_the_activation_lag(anticipating_solve):
+    """docs/MUSCLES.md §Speed: with the rule acting on the demand now (lookahead 0), Table 6's
+    K_D behind the activation lag leaves a pair near 1600 rad/s with ζ < 0.05 in the standing
+    body; the anticipating rule leaves no oscillatory mode faster than 200 rad/s there."""
+    system, sol, _ = anticipating_solve
+    x = sol.y[:, -1]
+    now, _ = sts_pin.build(_hill_config(lookahead=0.0))
+    assert now.layout.labels == system.layout.labels
+    modes, zeta = _oscillatory_modes(now, 4.0, x)
+    assert modes.size and np.abs(modes.imag).max() > 1000.0 and zeta.min() < 0.05
+    modes, _ = _oscillatory_modes(system, 4.0, x)
+    assert modes.size == 0, modes
+
+
+def test_anticipating_run_excitation_leads_activation(anticipating_solve, hill_run):
+    """De Groote's ȧ has the sign of e − a: the recorded excitations drive the recorded
+    activations (their finite-difference rate), and the motion is the muscle-less one within
+    0.1 deg."""
+    rec, t = hill_run.muscles, hill_run.time
+    rate = np.gradient(rec["activation"], t, axis=0)
+    big = np.abs(rate) > 1.0
+    assert big.sum() > 50
+    assert np.mean(np.sign(rate[big]) == np.sign((rec["excitation"] - rec["activation"])[big])) > 0.95
+    none = sts_pin.simulate(SimulationConfig())
+    assert np.degrees(np.abs(hill_run.angles_a - none.angles_a)).max() < 0.1
+
+
+def test_compliant_tendon_refuses_a_lookahead():
+    with pytest.raises(ParameterError, match=r"model_a\.muscles\.lookahead must be 0 with "
+                                             r"model_a\.muscles\.tendon = compliant"):
+        sts_pin.build(_hill_config(tendon="compliant"))
+    with pytest.raises(ParameterError, match=r"model_a\.muscles\.lookahead must be in \[0, 0\.2\]"):
+        HillMuscleParameters(lookahead=0.5)

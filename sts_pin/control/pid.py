@@ -65,3 +65,36 @@ class JointPID:
         with np.errstate(divide="ignore", invalid="ignore"):
             z = np.where(self.ki > 0, torque / self.ki, 0.0)
         return z
+
+
+class JointPIDRate:
+    """Component: the rate of the PID's torque, dτ_CR/dt = K_P (ω_V − ω_A) + K_D (α_V − α_A)
+    + K_I (θ_V − θ_A) (eq 32 differentiated), N m/s, from both bodies' accelerations; no state.
+    Read by the anticipating excitation rule (:mod:`sts_pin.muscles.anticipation`)."""
+
+    name = "model_a.pid.rate"
+    state_labels = ()
+    state_outputs: dict = {}
+    inputs = ("model_v.q", "model_v.v", "model_v.acceleration",
+              "model_a.q", "model_a.v", "model_a.acceleration")
+    outputs = ("model_a.pid.torque_rate",)
+
+    def __init__(self, pid: JointPID):
+        self.kp, self.kd, self.ki = pid.kp, pid.kd, pid.ki
+        kp, kd, ki = np.diag(self.kp), np.diag(self.kd), np.diag(self.ki)
+        self._empty = np.empty(0)
+        self._partials = Partials(dy_du={"model_a.pid.torque_rate": {
+            "model_v.q": ki, "model_v.v": kp, "model_v.acceleration": kd,
+            "model_a.q": -ki, "model_a.v": -kp, "model_a.acceleration": -kd}})
+
+    def output_signals(self, t, x, u):
+        return {"model_a.pid.torque_rate":
+                self.kp * (u["model_v.v"] - u["model_a.v"]) + self.kd * (u["model_v.acceleration"]
+                - u["model_a.acceleration"]) + self.ki * (u["model_v.q"] - u["model_a.q"])}
+
+    def evaluate(self, t, x, u):
+        return self._empty, self.output_signals(t, x, u)
+
+    def partials(self, t, x, u) -> Partials:
+        """Constant: the gains (K_I, K_P, K_D, −K_I, −K_P, −K_D)."""
+        return self._partials

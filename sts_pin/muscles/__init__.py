@@ -11,17 +11,26 @@ imports OpenSim; the geometry comes from ``sts_pin/data``.
 """
 from __future__ import annotations
 
-from ..params import SimulationConfig
+from ..params import ParameterError, SimulationConfig
 
 
 def make_actuator(config: SimulationConfig):
     """The muscle component of ``config.muscles``, or None for ``none`` (PID torque)."""
     if config.muscles == "hill":
-        if config.model_a.muscles.tendon == "compliant":
+        p = config.model_a.muscles
+        if p.tendon == "compliant":
+            if p.lookahead != 0.0:
+                raise ParameterError(
+                    f"model_a.muscles.lookahead must be 0 with model_a.muscles.tendon = compliant "
+                    f"(the anticipating rule is built for the rigid tendon), got {p.lookahead!r}: "
+                    f"add --set model_a.muscles.lookahead=0")
             from .compliant import CompliantHillMuscles
-            return CompliantHillMuscles(config.model_a.muscles)
+            return CompliantHillMuscles(p)
+        if p.lookahead > 0.0:
+            from .anticipation import AnticipatingHillMuscles
+            return AnticipatingHillMuscles(p)
         from .hill import HillMuscles
-        return HillMuscles(config.model_a.muscles)
+        return HillMuscles(p)
     if config.muscles == "alternate-hill":
         from .alternate_hill import AlternateHill
         return AlternateHill(config.model_a.alternate_hill)

@@ -30,6 +30,16 @@ def _solve3(K: np.ndarray, c: np.ndarray) -> np.ndarray:
                      C * x + (b * h - a * i) * y + (a * f - b * e) * z]) / det
 
 
+def inv3(K: np.ndarray) -> np.ndarray:
+    """K⁻¹ of a 3 × 3 matrix by cofactors (np.linalg.inv costs more on this size)."""
+    (a, b, d), (e, f, g), (h, i, j) = K.tolist()
+    A, B, C = f * j - g * i, g * h - e * j, e * i - f * h
+    det = a * A + b * B + d * C
+    return np.array([[A, d * i - b * j, b * g - d * f],
+                     [B, a * j - d * h, d * e - a * g],
+                     [C, b * h - a * i, a * f - b * e]]) / det
+
+
 class ExcitationRule:
     def __init__(self, n: int, regularisation: float, max_iterations: int | None = None):
         self.n = n
@@ -88,7 +98,7 @@ class ExcitationRule:
     def partials(self, G, b, e, free, upper, lam, dG, db):
         """(de/dp, de/db) for directions p: dG (P × 3 × n) and db (P × 3); n × P and n × 3."""
         Gf = G[:, free]
-        H = np.linalg.inv(Gf @ Gf.T + self._eye)                     # K⁻¹
+        H = inv3(Gf @ Gf.T + self._eye)                              # K⁻¹
         dGf = dG[:, :, free]
         dc = db - dG[:, :, upper].sum(axis=2)                          # P × 3
         ef = e[free]

@@ -27,6 +27,7 @@ from .allocation import ExcitationRule
 from .geometry import MuscleGeometry
 
 _DEMAND, _Q, _V = "model_a.pid.torque", "model_a.q", "model_a.v"
+_RATE = "model_a.pid.torque_rate"
 LN_MIN, LN_MAX = 0.2, 1.8
 
 
@@ -117,14 +118,15 @@ class HillMuscles:
         return m["active"] * a + m["passive"]
 
     # -- component interface ---------------------------------------------------------------
-    def evaluate(self, t, a, u):
-        # the rhs path: :meth:`mechanics` with its constants folded and no partials
-        L, R = self.geometry.length_and_moment_arms(u[_Q])
+    def fast_mechanics(self, q, v):
+        """(R, active, passive) of :meth:`mechanics` with its constants folded and no partials
+        (the rhs path)."""
+        L, R = self.geometry.length_and_moment_arms(q)
         w = L - self.slack
         lm = np.sqrt(self._h2 + w * w)
         cos = w / lm
         ln = np.minimum(np.maximum(lm * self._inv_lopt, LN_MIN), LN_MAX)
-        vn = (R @ u[_V]) * cos * self._neg_inv_vscale
+        vn = (R @ v) * cos * self._neg_inv_vscale
         col = ln[:, None]
         z = (col - curves.B2) / (curves.B3 + curves.B4 * col)
         fl = np.exp(-0.5 * z * z) @ curves.B1
@@ -133,6 +135,10 @@ class HillMuscles:
         active = k * fl * fv
         passive = k * (self._pe_scale * np.exp(self._pe_rate * ln) + self._pe_shift
                        + self.params.fiber_damping * vn)
+        return R, active, passive
+
+    def evaluate(self, t, a, u):
+        R, active, passive = self.fast_mechanics(u[_Q], u[_V])
         RT = R.T
         G, b = RT * active, u[_DEMAND] - RT @ passive
         e = self.rule.solve(G, b)[0]
@@ -150,7 +156,10 @@ class HillMuscles:
         and with respect to the demand τ_d, 3 × 3."""
         return (db - dG @ e).T - G @ de, self._eye3 - G @ de_dd
 
-    def partials(self, t, a, u) -> Partials:
+    def torque_partials(self, a, u):
+        """The joint torque's partials (∂τ/∂a, and ∂τ/∂u for θ_A, ω_A and, with reserves, τ_d)
+        with the rule's problem and its partials along the directions θ_k, ω_k (k = 0..2):
+        a dict of G, b, dG (6 × 3 × n), db (6 × 3), e, free, upper, λ, de (n × 6), de_dd."""
         q, v, demand = u[_Q], u[_V], u[_DEMAND]
         m = self.mechanics(q, v)
         R = m["R"]
@@ -169,7 +178,6 @@ class HillMuscles:
         dG = np.einsum("pij,i->pji", dRk, active) + np.einsum("ij,ip->pji", R, dA)
         db = -(np.einsum("pij,i->pj", dRk, passive) + np.einsum("ij,ip->pj", R, dP))
         de, de_dd = self.rule.partials(G, b, e, free, upper, lam, dG, db)   # n × 6, n × 3
-        _, ra_e, ra_a = curves.activation_rate(e, a, *self._act)
         F = self.forces(a, m)
         dF = dA * a[:, None] + dP                                     # n × 6
         dtau = np.einsum("pij,i->jp", dRk, F) + R.T @ dF              # 3 × 6
@@ -177,12 +185,18 @@ class HillMuscles:
         if self.reserves:
             dres, dres_dd = self.reserve_partials(G, e, dG, db, de, de_dd)
             dy_du = {_Q: dtau[:, :3] + dres[:, :3], _V: dtau[:, 3:] + dres[:, 3:], _DEMAND: dres_dd}
+        return R.T * active, dy_du, dict(G=G, b=b, dG=dG, db=db, e=e, de=de, de_dd=de_dd)
+
+    def partials(self, t, a, u) -> Partials:
+        dtau_da, dtau_du, p = self.torque_partials(a, u)
+        _, ra_e, ra_a = curves.activation_rate(p["e"], a, *self._act)
+        de, de_dd = p["de"], p["de_dd"]
         return Partials(
             dx_dx=np.diag(ra_a),
             dx_du={_DEMAND: ra_e[:, None] * de_dd, _Q: ra_e[:, None] * de[:, :3],
                    _V: ra_e[:, None] * de[:, 3:]},
-            dy_dx={"muscles.torque": R.T * active},
-            dy_du={"muscles.torque": dy_du})
+            dy_dx={"muscles.torque": dtau_da},
+            dy_du={"muscles.torque": dtau_du})
 
     # -- start and records -------------------------------------------------------------------
     def check_posture(self, q) -> None:
@@ -204,7 +218,7 @@ class HillMuscles:
         """The first shortfall of a failed run (its samples up to the failure), if any."""
         from ..params import JOINTS
         from .records import SHORTFALL_TOLERANCE
-        short = np.array([self.record(x, u[_Q], u[_V], u[_DEMAND])["shortfall"]
+        short = np.array([self.record(x, u[_Q], u[_V], u[_DEMAND], u.get(_RATE))["shortfall"]
                           for x, u in zip(own, signals)])
         over = np.abs(short) > SHORTFALL_TOLERANCE
         lo, hi = self.geometry.range[:, 0], self.geometry.range[:, 1]
@@ -222,8 +236,9 @@ class HillMuscles:
                 f"({short[later, j]:+.0f} N m short at {times[later]:.2f} s; positive = more "
                 f"dorsiflexion/extension/flexion asked for than they give){where}")
 
-    def record(self, a, q, v, demand) -> dict[str, np.ndarray]:
-        """Per-muscle signals of one sample (SI units) and the torque shortfall (N m)."""
+    def record(self, a, q, v, demand, rate=None) -> dict[str, np.ndarray]:
+        """Per-muscle signals of one sample (SI units) and the torque shortfall (N m); ``rate``
+        (dτ_d/dt, N m/s) is read by the anticipating rule only."""
         m = self.mechanics(q, v)
         G, b = self.allocation_problem(m, demand)
         e = self.rule.solve(G, b)[0]
