@@ -14,7 +14,8 @@ joint receives R(q)ᵀF + (b − G e) = τ_d + G (a − e): the demand, less the
 reserve torque is recorded and reported, never hidden.
 
 Every muscle is a component state ``muscles.activation[<name>]``; the muscles' partials feed the
-system's chained Jacobian.
+system's chained Jacobian. This class is the rule on the demand now (``lookahead = 0``); the
+default anticipates the demand (:mod:`.anticipation`, a subclass split in two components).
 """
 from __future__ import annotations
 
