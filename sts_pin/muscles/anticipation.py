@@ -74,13 +74,7 @@ class MuscleTorque:
         self._empty = np.empty(0)
 
     def output_signals(self, t, x, u):
-        mus = self.muscles
-        R, active, passive = mus.fast_mechanics(u[_Q], u[_V])
-        RT = R.T
-        G, b = RT * active, u[_DEMAND] - RT @ passive
-        tau = RT @ (active * u[_ACT] + passive)
-        if mus.reserves:
-            tau = tau + (b - G @ mus.rule.solve(G, b)[0])
+        tau, G, b, _ = self.muscles.joint_torque(u[_ACT], u)
         return {"muscles.torque": tau, _GAIN: G, _BIAS: b}
 
     def evaluate(self, t, x, u):
@@ -104,6 +98,7 @@ class AnticipatingHillMuscles(HillMuscles):
 
     inputs = (_GAIN, _BIAS, _RATE)
     outputs = ()
+    excites_now = False
 
     def __init__(self, params):
         super().__init__(params)
@@ -134,13 +129,6 @@ class AnticipatingHillMuscles(HillMuscles):
         return Partials(dx_dx=np.diag(ra_a),
                         dx_du={_GAIN: col * de_dG, _BIAS: col * de_db, _RATE: self.lookahead * col * de_db})
 
-    def record(self, a, q, v, demand, rate=None) -> dict[str, np.ndarray]:
-        """:meth:`HillMuscles.record`, with the excitation the anticipating rule gives."""
-        out = super().record(a, q, v, demand)
-        if rate is not None:   # (a failure note reads the shortfall alone)
-            G, b = self.allocation_problem(self.mechanics(q, v), demand)
-            out["excitation"] = self.excitation(G, b, rate)[0].copy()
-        return out
 
 
 __all__ = ["AnticipatingHillMuscles", "MuscleTorque"]

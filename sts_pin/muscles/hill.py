@@ -138,16 +138,24 @@ class HillMuscles:
                        + self.params.fiber_damping * vn)
         return R, active, passive
 
-    def evaluate(self, t, a, u):
+    def joint_torque(self, a, u):
+        """(τ = Rᵀ F plus the reserves' b − G e, G, b, e) on the rhs path; e = a*(b), the
+        allocation of the demand now (computed only where something reads it)."""
         R, active, passive = self.fast_mechanics(u[_Q], u[_V])
         RT = R.T
         G, b = RT * active, u[_DEMAND] - RT @ passive
-        e = self.rule.solve(G, b)[0]
-        rate = curves.activation_rate_value(e, a, *self._act)
         tau = RT @ (active * a + passive)
+        e = self.rule.solve(G, b)[0] if self.reserves or self.excites_now else None
         if self.reserves:
             tau = tau + (b - G @ e)
-        return rate, {"muscles.torque": tau}
+        return tau, G, b, e
+
+    excites_now = True
+    """The excitations are the allocation of the demand now (lookahead 0)."""
+
+    def evaluate(self, t, a, u):
+        tau, _, _, e = self.joint_torque(a, u)
+        return curves.activation_rate_value(e, a, *self._act), {"muscles.torque": tau}
 
     def output_signals(self, t, a, u):
         return self.evaluate(t, a, u)[1]     # the lean rhs path (the rule is needed anyway)
@@ -245,7 +253,8 @@ class HillMuscles:
         e = self.rule.solve(G, b)[0]
         F = self.forces(a, m)
         short = b - G @ e
-        return {"excitation": e, "activation": a, "fibre_length": m["lm"], "fibre_velocity": m["vm"],
+        excitation = e if self.excites_now or rate is None else self.excitation(G, b, rate)[0].copy()
+        return {"excitation": excitation, "activation": a, "fibre_length": m["lm"], "fibre_velocity": m["vm"],
                 "force": F, "torque": m["R"].T @ F, "shortfall": short,
                 "reserve": short if self.reserves else np.zeros(3),
                 "capacity": m["active"] + m["passive"], "normalised_fibre_length": m["ln"]}

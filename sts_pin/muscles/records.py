@@ -26,9 +26,9 @@ def record_muscles(system, time: np.ndarray, states: np.ndarray, tau_pid: np.nda
     own = states[:, system.layout.slices[mus.name]]
     q = system.state_signal(states.T, "model_a.q").T
     v = system.state_signal(states.T, "model_a.v").T
-    if "model_a.pid.torque_rate" in mus.inputs:   # the anticipating rule reads the PID's rate
-        rate = "model_a.pid.torque_rate",
-        rows = [mus.record(own[k], q[k], v[k], tau_pid[k], system.signals(float(t), x, rate)[rate[0]])
+    rate = "model_a.pid.torque_rate"
+    if rate in mus.inputs:   # the anticipating rule reads the PID's rate
+        rows = [mus.record(own[k], q[k], v[k], tau_pid[k], system.signals(float(t), x, (rate,))[rate])
                 for k, (t, x) in enumerate(zip(time, states))]
     else:
         rows = [mus.record(own[k], q[k], v[k], tau_pid[k]) for k in range(len(time))]
