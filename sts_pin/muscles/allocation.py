@@ -9,7 +9,8 @@ excitations are
 the least sum of squared excitations that meets the demand (ε small) and, where the demand is
 beyond the muscles, the one closest to it: the shortfall b − G e is then reported, never hidden.
 ε > 0 keeps the problem strictly convex, so the solution is unique and continuous in (G, b).
-Solved by an active-set method on the box, warm-started from the previous call's active set
+Solved by an active-set method on the box (compiled: :func:`.kernels.allocate`), warm-started
+from the previous call's active set
 (a cache only: the optimum does not depend on it); should it cycle (it can, on degenerate
 problems), scipy's bounded least squares (``lsq_linear``, BVLS) on the same problem decides. Within an active set the solution is
 e_free = G_fᵀ (G_f G_fᵀ + ε I)⁻¹ (b − G_u 1) (u: the muscles at 1), which gives the partials.
@@ -17,6 +18,8 @@ e_free = G_fᵀ (G_f G_fᵀ + ε I)⁻¹ (b − G_u 1) (u: the muscles at 1), wh
 from __future__ import annotations
 
 import numpy as np
+
+from .kernels import allocate
 
 
 def _solve3(K: np.ndarray, c: np.ndarray) -> np.ndarray:
@@ -50,34 +53,17 @@ class ExcitationRule:
         self._eye = self.eps * np.eye(3)
 
     def solve(self, G: np.ndarray, b: np.ndarray):
-        """(e, free mask, upper mask, λ) with λ = (G_f G_fᵀ + ε I)⁻¹ (b − G_u 1)."""
-        lower, upper = self._lower, self._upper
-        for _ in range(self.max_iterations):
-            free = ~(lower | upper)
-            Gf = G * free
-            c = b - G @ upper
-            lam = _solve3(Gf @ Gf.T + self._eye, c)
-            g = G.T @ lam                  # the value each muscle takes if free
-            low, high = free & (g < 0.0), free & (g > 1.0)
-            if (low | high).any():
-                lower = lower | low
-                upper = upper | high
-                continue
-            e = np.where(free, g, upper)
-            if free.all():
-                break
-            # KKT at the bounds: release the worst wrongly held muscle, if any
-            wrong = np.where(lower, g, np.where(upper, 1.0 - g, 0.0))
-            k = int(wrong.argmax())
-            if wrong[k] > 1e-12:
-                lower, upper = lower.copy(), upper.copy()
-                lower[k] = upper[k] = False
-                continue
-            break
-        else:
+        """(e, free mask, upper mask, λ) with λ = (G_f G_fᵀ + ε I)⁻¹ (b − G_u 1): the active-set
+        method above, compiled (:func:`.kernels.allocate`), on the previous call's active set."""
+        e, lam, settled = self._kernel(G, b)
+        if not settled:
             return self._bounded_least_squares(G, b)
-        self._lower, self._upper = lower, upper
-        return e, free, upper, lam
+        return e, ~(self._lower | self._upper), self._upper.copy(), lam
+
+    def _kernel(self, G, b):
+        """(e, λ, settled) of the compiled method, moving the warm start in place."""
+        return allocate(np.ascontiguousarray(G, dtype=float), np.ascontiguousarray(b, dtype=float),
+                        self.eps, self._lower, self._upper, self.max_iterations)
 
     def _bounded_least_squares(self, G, b):
         """The same optimum by BVLS on [G; √ε I] e ≈ [b; 0]; its active set then gives e and λ
@@ -92,7 +78,7 @@ class ExcitationRule:
         Gf = G * free
         lam = _solve3(Gf @ Gf.T + self._eye, b - G @ upper)
         e = np.where(free, G.T @ lam, upper).astype(float)
-        self._lower, self._upper = lower, upper
+        self._lower[:], self._upper[:] = lower, upper
         return e, free, upper, lam
 
     def partials(self, G, b, e, free, upper, lam, dG, db):

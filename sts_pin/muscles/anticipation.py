@@ -31,7 +31,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..components import Partials
-from . import curves
+from . import curves, kernels
 from .allocation import ExcitationRule, inv3
 from .hill import _DEMAND, _Q, _V, HillMuscles
 
@@ -113,13 +113,30 @@ class AnticipatingHillMuscles(HillMuscles):
         return self.ahead_rule.solve(G, b + self.lookahead * rate)
 
     def evaluate(self, t, a, u):
-        e = self.excitation(u[_GAIN], u[_BIAS], u[_RATE])[0]
-        return curves.activation_rate_value(e, a, *self._act), {}
+        rule = self.ahead_rule
+        rate, settled = kernels.ahead_activation_rate(
+            u[_GAIN], u[_BIAS], u[_RATE], self.lookahead, a, rule.eps, rule._lower, rule._upper,
+            rule.max_iterations, *self._act)
+        if not settled:  # the rule's fallback (BVLS)
+            rate = curves.activation_rate_value(self.excitation(u[_GAIN], u[_BIAS], u[_RATE])[0], a, *self._act)
+        return rate, {}
 
     def output_signals(self, t, a, u):
         return {}
 
     def partials(self, t, a, u) -> Partials:
+        """:meth:`partials_reference`, compiled (:func:`.kernels.ahead_partials`)."""
+        rule = self.ahead_rule
+        ra_a, d_gain, d_bias, settled = kernels.ahead_partials(
+            u[_GAIN], u[_BIAS], u[_RATE], self.lookahead, a, rule.eps, rule._lower, rule._upper,
+            rule.max_iterations, *self._act)
+        if not settled:
+            return self.partials_reference(t, a, u)
+        return Partials(dx_dx=np.diag(ra_a),
+                        dx_du={_GAIN: d_gain, _BIAS: d_bias, _RATE: self.lookahead * d_bias})
+
+    def partials_reference(self, t, a, u) -> Partials:
+        """∂ȧ/∂(a, G, b, dτ_d/dt) in numpy: the readable definition."""
         G = u[_GAIN]
         ahead = u[_BIAS] + self.lookahead * u[_RATE]
         e, free, upper, lam = self.ahead_rule.solve(G, ahead)

@@ -23,7 +23,7 @@ import numpy as np
 
 from ..components import Partials
 from ..params import JOINTS, HillMuscleParameters, ParameterError
-from . import curves
+from . import curves, kernels
 from .allocation import ExcitationRule
 from .geometry import MuscleGeometry
 
@@ -63,6 +63,13 @@ class HillMuscles:
         self._pe_scale = self.passive_scale * np.exp(-self._pe_rate) / curves._PE_DENOM
         self._pe_shift = -self.passive_scale * curves._PE_OFFSET / curves._PE_DENOM
         self.rule = ExcitationRule(n, p.regularisation)
+        g = self.geometry
+        self._kernel_mechanics = (  # the constants of kernels.mechanics, in its order
+            g.centre.astype(float), np.ascontiguousarray(g.exponents, dtype=np.int64),
+            np.ascontiguousarray(g._first), np.vstack([self.slack, self._h2, self._inv_lopt,
+                                                       self._neg_inv_vscale, self._fcos_scale]),
+            np.array([self._pe_scale, self._pe_rate, self._pe_shift, p.fiber_damping]))
+        self._kernel_second = np.ascontiguousarray(g._second)
         self._act = (p.activation_time_constant, p.deactivation_time_constant, p.activation_smoothing)
         self.reserves = p.reserve_actuators
         self._eye3 = np.eye(3)
@@ -121,33 +128,24 @@ class HillMuscles:
     # -- component interface ---------------------------------------------------------------
     def fast_mechanics(self, q, v):
         """(R, active, passive) of :meth:`mechanics` with its constants folded and no partials
-        (the rhs path)."""
-        L, R = self.geometry.length_and_moment_arms(q)
-        w = L - self.slack
-        lm = np.sqrt(self._h2 + w * w)
-        cos = w / lm
-        ln = np.minimum(np.maximum(lm * self._inv_lopt, LN_MIN), LN_MAX)
-        vn = (R @ v) * cos * self._neg_inv_vscale
-        col = ln[:, None]
-        z = (col - curves.B2) / (curves.B3 + curves.B4 * col)
-        fl = np.exp(-0.5 * z * z) @ curves.B1
-        fv = curves.D1 * np.arcsinh(curves.D2 * vn + curves.D3) + curves.D4
-        k = self._fcos_scale * cos
-        active = k * fl * fv
-        passive = k * (self._pe_scale * np.exp(self._pe_rate * ln) + self._pe_shift
-                       + self.params.fiber_damping * vn)
-        return R, active, passive
+        (the rhs path; compiled, :func:`.kernels.mechanics`)."""
+        return kernels.mechanics(q, v, *self._kernel_mechanics)
 
     def joint_torque(self, a, u):
         """(τ = Rᵀ F plus the reserves' b − G e, G, b, e) on the rhs path; e = a*(b), the
-        allocation of the demand now (computed only where something reads it)."""
-        R, active, passive = self.fast_mechanics(u[_Q], u[_V])
-        RT = R.T
-        G, b = RT * active, u[_DEMAND] - RT @ passive
-        tau = RT @ (active * a + passive)
-        e = self.rule.solve(G, b)[0] if self.reserves or self.excites_now else None
-        if self.reserves:
-            tau = tau + (b - G @ e)
+        allocation of the demand now (computed only where something reads it). Compiled
+        (:func:`.kernels.joint_torque`); the rule's fallback (BVLS) should it not settle."""
+        allocate_now = self.reserves or self.excites_now
+        rule = self.rule
+        tau, G, b, e, settled = kernels.joint_torque(
+            u[_Q], u[_V], a, u[_DEMAND], *self._kernel_mechanics, allocate_now, self.reserves,
+            rule.eps, rule._lower, rule._upper, rule.max_iterations)
+        if not allocate_now:
+            return tau, G, b, None
+        if not settled:
+            e = rule.solve(G, b)[0]
+            if self.reserves:
+                tau = tau + (b - G @ e)
         return tau, G, b, e
 
     excites_now = True
@@ -166,6 +164,20 @@ class HillMuscles:
         return (db - dG @ e).T - G @ de, self._eye3 - G @ de_dd
 
     def torque_partials(self, a, u):
+        """:meth:`torque_partials_reference`, compiled (:func:`.kernels.torque_partials`)."""
+        rule = self.rule
+        centre, exponents, first, muscle, passive = self._kernel_mechanics
+        (dtau_da, dtau, dres_dd, G, b, dG, db, e, de, de_dd, settled) = kernels.torque_partials(
+            u[_Q], u[_V], a, u[_DEMAND], centre, exponents, first, self._kernel_second, muscle,
+            passive, self.reserves, rule.eps, rule._lower, rule._upper, rule.max_iterations)
+        if not settled:
+            return self.torque_partials_reference(a, u)
+        dy_du = {_Q: dtau[:, :3], _V: dtau[:, 3:]}
+        if self.reserves:
+            dy_du[_DEMAND] = dres_dd
+        return dtau_da, dy_du, dict(G=G, b=b, dG=dG, db=db, e=e, de=de, de_dd=de_dd)
+
+    def torque_partials_reference(self, a, u):
         """The joint torque's partials (∂τ/∂a, and ∂τ/∂u for θ_A, ω_A and, with reserves, τ_d)
         with the rule's problem and its partials along the directions θ_k, ω_k (k = 0..2):
         a dict of G, b, dG (6 × 3 × n), db (6 × 3), e, free, upper, λ, de (n × 6), de_dd."""
