@@ -135,10 +135,10 @@ class BodyComponent:
             dtau[self._v] = parts[2]
             out.dx_du[self.torque_input] = dtau
         if self.outputs:
-            D = np.eye(len(q)) if self._angle_map is None else self._angle_map
-            out.dy_dx[self._acc] = D @ jac[self._v]
+            D = self._angle_map  # rigid (None): the accelerations are the state's own
+            out.dy_dx[self._acc] = jac[self._v] if D is None else D @ jac[self._v]
             if self.torque_input is not None:
-                out.dy_du[self._acc] = {self.torque_input: D @ parts[2]}
+                out.dy_du[self._acc] = {self.torque_input: parts[2] if D is None else D @ parts[2]}
         return out
 
 

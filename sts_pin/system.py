@@ -86,6 +86,7 @@ class System:
                     raise ValueError(f"signal {y!r} is produced twice")
                 known.add(y)
         self._order = [(c, self.layout.slices[c.name]) for c in self.components]
+        self._evaluation = [(c, s, s.stop > s.start) for c, s in self._order]
         self._producers = [c for c in self.components if c.outputs]  # the others add no signal
         self._outputs = [(getattr(c, "output_signals", None) or (lambda t, x, u, c=c: c.evaluate(t, x, u)[1]),
                           self.layout.slices[c.name]) for c in self._producers]
@@ -153,10 +154,12 @@ class System:
     def _evaluate(self, t, x):
         sig = self._state_values(x)
         dx = np.empty(self.layout.size)
-        for comp, s in self._order:
+        for comp, s, stateful in self._evaluation:
             d, y = comp.evaluate(t, x[s], sig)
-            dx[s] = d
-            sig.update(y)
+            if stateful:
+                dx[s] = d
+            if y:
+                sig.update(y)
         return dx, sig
 
     def rhs(self, t: float, x: np.ndarray) -> np.ndarray:
@@ -210,10 +213,13 @@ class System:
             for name, d in p.dx_du.items():
                 add(rows, d, name)
             for out in comp.outputs:
+                own, ins = p.dy_dx.get(out), p.dy_du.get(out)
+                if own is None and not ins:
+                    continue  # a signal of time alone (COMB): du/dx = 0, as for absent signals
                 d_out = np.zeros((np.size(sig[out]), n))
-                if out in p.dy_dx:
-                    d_out[:, s] += p.dy_dx[out]
-                for name, d in p.dy_du.get(out, {}).items():
+                if own is not None:
+                    d_out[:, s] += own
+                for name, d in (ins or {}).items():
                     add(d_out, d, name)
                 dsig[out] = d_out
         return jac

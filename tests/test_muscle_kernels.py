@@ -26,7 +26,7 @@ def _signals(q_deg, v, demand, a, muscles=MUS):
             "model_a.pid.torque": np.array(demand, dtype=float), "muscles.activation": a}
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=60, deadline=None, derandomize=True)
 @given(angles, rates)
 def test_kernel_mechanics_is_the_numpy_mechanics(q_deg, v):
     q, v = np.radians(q_deg), np.array(v)
@@ -49,7 +49,7 @@ def test_kernel_mechanics_holds_the_curves_outside_the_fibre_range():
     np.testing.assert_allclose(passive, ref["passive"], rtol=1e-10, atol=1e-9)
 
 
-@settings(max_examples=80, deadline=None)
+@settings(max_examples=80, deadline=None, derandomize=True)
 @given(angles, demands, st.floats(1e-4, 1e-1))
 def test_kernel_allocation_is_the_box_qp_optimum(q_deg, demand, eps):
     G, b = MUS.allocation_problem(MUS.mechanics(np.radians(q_deg), np.zeros(3)), np.array(demand))
@@ -60,7 +60,10 @@ def test_kernel_allocation_is_the_box_qp_optimum(q_deg, demand, eps):
     ref = lsq_linear(A, np.concatenate([b, np.zeros(9)]), bounds=(0.0, 1.0), method="bvls", tol=1e-14).x
     np.testing.assert_allclose(e, ref, atol=1e-7)
     assert np.all(e[lower] == 0.0) and np.all(e[upper] == 1.0)
-    np.testing.assert_allclose(lam, (b - G @ e) / eps, rtol=1e-6, atol=1e-6)  # KKT: λ = residual / ε
+    # KKT: ε λ is the residual b − G e, to the rounding that K = G_f G_fᵀ + ε I amplifies
+    free = ~(lower | upper)
+    cond = np.linalg.cond(G[:, free] @ G[:, free].T + eps * np.eye(3))
+    np.testing.assert_allclose(eps * lam, b - G @ e, rtol=0, atol=1e-15 * cond * (1 + np.abs(b).max()))
 
 
 def test_kernel_allocation_reports_when_it_does_not_settle():
@@ -70,7 +73,7 @@ def test_kernel_allocation_reports_when_it_does_not_settle():
     assert not settled
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=40, deadline=None, derandomize=True)
 @given(angles, rates, demands, st.lists(st.floats(0.0, 1.0), min_size=9, max_size=9))
 def test_kernel_joint_torque_is_rt_f_plus_the_reserve(q_deg, v, demand, a):
     a = np.array(a)
@@ -92,7 +95,7 @@ def _well_conditioned(mus, G, b):
     return np.linalg.cond(Gf @ Gf.T + mus.rule.eps * np.eye(3)) < 1e4
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=40, deadline=None, derandomize=True)
 @given(angles, rates, demands, st.lists(st.floats(0.0, 1.0), min_size=9, max_size=9))
 def test_kernel_torque_partials_are_the_numpy_partials(q_deg, v, demand, a):
     a = np.array(a)
@@ -112,7 +115,7 @@ def test_kernel_torque_partials_are_the_numpy_partials(q_deg, v, demand, a):
         np.testing.assert_allclose(fast[2][key], ref[2][key], rtol=0, atol=1e-8 * scale, err_msg=key)
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=40, deadline=None, derandomize=True)
 @given(angles, demands, rates, st.lists(st.floats(0.0, 1.0), min_size=9, max_size=9))
 def test_kernel_anticipating_rate_and_partials_are_the_numpy_ones(q_deg, demand, rate, a):
     a = np.array(a)

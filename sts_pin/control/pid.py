@@ -81,6 +81,7 @@ class JointPIDRate:
 
     def __init__(self, pid: JointPID):
         self.kp, self.kd, self.ki = pid.kp, pid.kd, pid.ki
+        self._kp, self._kd, self._ki = pid._kp, pid._kd, pid._ki
         kp, kd, ki = np.diag(self.kp), np.diag(self.kd), np.diag(self.ki)
         self._empty = np.empty(0)
         self._partials = Partials(dy_du={"model_a.pid.torque_rate": {
@@ -88,9 +89,12 @@ class JointPIDRate:
             "model_a.q": -ki, "model_a.v": -kp, "model_a.acceleration": -kd}})
 
     def output_signals(self, t, x, u):
-        return {"model_a.pid.torque_rate":
-                self.kp * (u["model_v.v"] - u["model_a.v"]) + self.kd * (u["model_v.acceleration"]
-                - u["model_a.acceleration"]) + self.ki * (u["model_v.q"] - u["model_a.q"])}
+        # per joint in floats, as JointPID._values (numpy costs ~1 µs per call on three elements)
+        rate = [kp * (wv - wa) + kd * (av - aa) + ki * (qv - qa) for kp, kd, ki, wv, wa, av, aa, qv, qa in
+                zip(self._kp, self._kd, self._ki, u["model_v.v"].tolist(), u["model_a.v"].tolist(),
+                    u["model_v.acceleration"].tolist(), u["model_a.acceleration"].tolist(),
+                    u["model_v.q"].tolist(), u["model_a.q"].tolist())]
+        return {"model_a.pid.torque_rate": np.array(rate)}
 
     def evaluate(self, t, x, u):
         return self._empty, self.output_signals(t, x, u)

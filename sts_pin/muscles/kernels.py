@@ -47,13 +47,27 @@ def _solve3(K, c):
 
 
 @njit(cache=True)
+def _gram(G, eps, lower, upper):
+    """K = G_f G_fᵀ + ε I over the free muscles (neither mask set)."""
+    n = G.shape[1]
+    K = np.empty((3, 3))
+    for r in range(3):
+        for s in range(3):
+            acc = eps if r == s else 0.0
+            for m in range(n):
+                if not (lower[m] or upper[m]):
+                    acc += G[r, m] * G[s, m]
+            K[r, s] = acc
+    return K
+
+
+@njit(cache=True)
 def allocate(G, b, eps, lower, upper, max_iterations):
     """The allocation's optimum e (n) and λ (3) by the active-set method of :mod:`.allocation`,
     warm-started from (and leaving its active set in) the masks ``lower`` and ``upper``;
     the third value is False if it did not settle within ``max_iterations``."""
     n = G.shape[1]
     g = np.empty(n)
-    K = np.empty((3, 3))
     c = np.empty(3)
     lam = np.zeros(3)
     for _ in range(max_iterations):
@@ -63,13 +77,7 @@ def allocate(G, b, eps, lower, upper, max_iterations):
                 if upper[m]:
                     cr -= G[r, m]
             c[r] = cr
-            for s in range(3):
-                acc = eps if r == s else 0.0
-                for m in range(n):
-                    if not (lower[m] or upper[m]):
-                        acc += G[r, m] * G[s, m]
-                K[r, s] = acc
-        lam = _solve3(K, c)
+        lam = _solve3(_gram(G, eps, lower, upper), c)
         changed = False
         for m in range(n):
             g[m] = G[0, m] * lam[0] + G[1, m] * lam[1] + G[2, m] * lam[2]
@@ -100,11 +108,10 @@ def allocate(G, b, eps, lower, upper, max_iterations):
 
 
 @njit(cache=True)
-def moment_arms(q, centre, exponents, first, n):
-    """(L, R) of :meth:`MuscleGeometry.length_and_moment_arms`: the monomials of θ − centre
-    times the stacked coefficient matrix ``first`` (4 n × T)."""
-    deg = 0
+def _monomials(q, centre, exponents):
+    """The monomials (θ − centre)^e of the geometry's basis (MuscleGeometry._monomials)."""
     T = exponents.shape[0]
+    deg = 0
     for t in range(T):
         for k in range(3):
             deg = max(deg, exponents[t, k] + 1)
@@ -117,7 +124,14 @@ def moment_arms(q, centre, exponents, first, n):
     mono = np.empty(T)
     for t in range(T):
         mono[t] = P[0, exponents[t, 0]] * P[1, exponents[t, 1]] * P[2, exponents[t, 2]]
-    out = first @ mono
+    return mono
+
+
+@njit(cache=True)
+def moment_arms(q, centre, exponents, first, n):
+    """(L, R) of :meth:`MuscleGeometry.length_and_moment_arms`: the monomials of θ − centre
+    times the stacked coefficient matrix ``first`` (4 n × T)."""
+    out = first @ _monomials(q, centre, exponents)
     R = np.empty((n, 3))
     for i in range(n):
         for j in range(3):
@@ -219,14 +233,7 @@ def _inv3(K):
 def _allocation_partials(G, e, lower, upper, lam, eps, dG, db):
     """(de n × P, de/db n × 3) of :meth:`.allocation.ExcitationRule.partials`."""
     n, P = G.shape[1], db.shape[0]
-    K = np.empty((3, 3))
-    for r in range(3):
-        for s in range(3):
-            acc = eps if r == s else 0.0
-            for m in range(n):
-                if not (lower[m] or upper[m]):
-                    acc += G[r, m] * G[s, m]
-            K[r, s] = acc
+    K = _gram(G, eps, lower, upper)
     H = _inv3(K)
     de = np.zeros((n, P))
     de_db = np.zeros((n, 3))
@@ -262,21 +269,7 @@ def torque_partials(q, v, a, demand, centre, exponents, first, second, muscle, p
     db 6 × 3, e, de n × 6, de/dτ_d n × 3, settled). ``second``: the geometry's −∂²L stack."""
     n = muscle.shape[1]
     L, R = moment_arms(q, centre, exponents, first, n)
-    T = exponents.shape[0]
-    deg = 0
-    for t in range(T):
-        for k in range(3):
-            deg = max(deg, exponents[t, k] + 1)
-    Pw = np.empty((3, deg))
-    for k in range(3):
-        x, p = q[k] - centre[k], 1.0
-        for d in range(deg):
-            Pw[k, d] = p
-            p *= x
-    mono = np.empty(T)
-    for t in range(T):
-        mono[t] = Pw[0, exponents[t, 0]] * Pw[1, exponents[t, 1]] * Pw[2, exponents[t, 2]]
-    out2 = second @ mono                     # rows (j, k, muscle): ∂R[i, j]/∂θ_k
+    out2 = second @ _monomials(q, centre, exponents)   # rows (j, k, muscle): ∂R[i, j]/∂θ_k
     pe_scale, pe_rate, pe_shift, beta = passive_consts[0], passive_consts[1], passive_consts[2], passive_consts[3]
     active, passive = np.empty(n), np.empty(n)
     dA, dP = np.zeros((n, 6)), np.zeros((n, 6))
@@ -399,14 +392,7 @@ def ahead_partials(G, b, rate, lookahead, a, eps, lower, upper, max_iterations,
     ra_e, ra_a = activation_rate_partials(e, a, tau_act, tau_deact, smoothing)
     if not settled:
         return ra_a, dGain, dBias, False
-    K = np.empty((3, 3))
-    for r in range(3):
-        for s in range(3):
-            acc = eps if r == s else 0.0
-            for m in range(n):
-                if not (lower[m] or upper[m]):
-                    acc += G[r, m] * G[s, m]
-            K[r, s] = acc
+    K = _gram(G, eps, lower, upper)
     H = _inv3(K)
     Pm = np.zeros((n, 3))                 # G_fᵀ K⁻¹, zero rows off the free set
     for i in range(n):
