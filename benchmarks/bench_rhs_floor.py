@@ -1,0 +1,129 @@
+"""How far pure Python can take the default rhs: ``python benchmarks/bench_rhs_floor.py [--out FILE]``.
+
+Issue 11 asks for the rhs within 3× the cost of its own Pinocchio calls. This measures, in one
+process and at the same 40 states of a default run (rigid, seat and seat plan on):
+
+- ``System.rhs``, the package's component-by-component rhs;
+- a fused rhs written here by hand for this one configuration: every component's arithmetic
+  inlined in Python floats, no signal dictionary, no per-component slicing (checked equal to
+  ``System.rhs`` to 1e-12 before it is timed). It is the pure-Python floor of this rhs, not code
+  the package uses;
+- the Pinocchio calls each makes (recorded, then replayed alone, as bench_throughput.py does).
+
+If even the fused rhs is well over 3× its Pinocchio calls, the target needs the Python glue
+around Pinocchio compiled (the calls cannot be made from numba), not a leaner Python layer.
+Prints the machine and versions and writes the figures as JSON to ``--out`` (default
+``benchmarks/results/bench_rhs_floor-<UTC time>.json``, git-ignored).
+"""
+from __future__ import annotations
+
+import argparse
+import datetime
+import json
+import statistics
+import sys
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from bench_solve import RESULTS, machine, machine_text  # noqa: E402
+from bench_throughput import rhs_against_pinocchio  # noqa: E402
+
+import sts_pin  # noqa: E402
+from sts_pin.simulate import build, solve  # noqa: E402
+
+
+def fused_rhs(system):
+    """The default system's rhs, inlined (same operations, same order as the components)."""
+    mv, ma = system["model_v"].model, system["model_a"].model
+    bv, ba = mv.body, ma.body
+    traj, pd, plan, seat, pid = system.trajectory, mv.pd, mv.seat_plan, ma.seat, system["model_a.pid"]
+    kp, kd, ki = pid._kp, pid._kd, pid._ki
+    share, (fx0, fy0) = bv._moving_share, bv._foot_term
+    rv, ra = mv._learned_damping, ma._damping
+    cv, ca = mv.cushion, ma.cushion
+    m_v, d_v, m_a, d_a = bv.model, bv.data, ba.model, ba.data
+    hip_v, hip_a = bv._hip, ba._hip
+    com_v, hip_v_com, hip_a_com = d_v.com[0], hip_v.data.com[0], hip_a.data.com[0]
+    K, C = pd.stiffness, pd.damping
+    t_plan = plan.t_end if plan is not None else -np.inf
+
+    def rhs(t, x):
+        xs = x.tolist()
+        qv, vv, qa, va, z = x[0:3], xs[3:6], x[6:9], xs[9:12], xs[12:15]
+        px, py, pvx, pvy = traj(t)
+        j0, j1, _ = pin.jacobianCenterOfMass(m_v, d_v, qv).tolist()
+        cx, cy, _ = com_v.tolist()
+        j0 = [share * j for j in j0]
+        j1 = [share * j for j in j1]
+        vcx = j0[0] * vv[0] + j0[1] * vv[1] + j0[2] * vv[2]
+        vcy = j1[0] * vv[0] + j1[1] * vv[1] + j1[2] * vv[2]
+        fx = K * (px - (share * cx + fx0)) + C * (pvx - vcx)
+        fy = K * (py - (share * cy + fy0)) + C * (pvy - vcy)
+        qvl = xs[0:3]
+        cus = cv.torque_values(qvl, vv)
+        tau = [j0[i] * fx + j1[i] * fy - rv[i] * vv[i] + cus[i] for i in range(3)]
+        if t < t_plan:
+            jh = pin.jacobianCenterOfMass(hip_v.model, hip_v.data, qv)[1].tolist()
+            f, _ = plan.force(t, hip_v_com[1], jh[0] * vv[0] + jh[1] * vv[1] + jh[2] * vv[2])
+            tau = [tau[i] + jh[i] * f for i in range(3)]
+        av = pin.aba(m_v, d_v, qv, x[3:6], np.array(tau)).tolist()
+        qal = xs[6:9]
+        err = [qvl[i] - qal[i] for i in range(3)]
+        cus = ca.torque_values(qal, va)
+        ta = [kp[i] * err[i] + kd[i] * (vv[i] - va[i]) + ki[i] * z[i] - ra[i] * va[i] + cus[i]
+              for i in range(3)]
+        if seat is not None:
+            jh = pin.jacobianCenterOfMass(hip_a.model, hip_a.data, qa)[1].tolist()
+            f = seat.force(hip_a_com[1], jh[0] * va[0] + jh[1] * va[1] + jh[2] * va[2])[0]
+            if f:
+                ta = [ta[i] + jh[i] * f for i in range(3)]
+        aa = pin.aba(m_a, d_a, qa, x[9:12], np.array(ta)).tolist()
+        return np.array(vv + av + va + aa + err)
+    return rhs
+
+
+class _Rhs:
+    """An object with ``rhs`` (what rhs_against_pinocchio times)."""
+
+    def __init__(self, fn):
+        self.rhs = fn
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=None)
+    args = parser.parse_args()
+    config = sts_pin.SimulationConfig()
+    system, init = build(config)
+    if [c.name for c in system.components] != ["comb", "model_v", "model_a.pid", "model_a"]:
+        raise SystemExit("the fused rhs is written for the default rigid system only")
+    sol, _ = solve(system, init.x, config)
+    idx = np.linspace(0, sol.y.shape[1] - 1, 40).astype(int)
+    states = [(float(sol.t[i]), sol.y[:, i].copy()) for i in idx]
+    fused = fused_rhs(system)
+    worst = max(float(np.max(np.abs(fused(t, x) - system.rhs(t, x)) / (1 + np.abs(system.rhs(t, x)))))
+                for t, x in states)
+    if worst > 1e-12:
+        raise SystemExit(f"the fused rhs differs from System.rhs by {worst:.2e}")
+    report = {"machine": machine(), "max_relative_difference": worst,
+              "system": rhs_against_pinocchio(system, states),
+              "fused": rhs_against_pinocchio(_Rhs(fused), states)}
+    print(machine_text(report["machine"]))
+    print(f"fused rhs equals System.rhs to {worst:.1e} (relative) at {len(states)} states")
+    for name in ("system", "fused"):
+        r = report[name]
+        print(f"{name:7s} rhs {r['rhs_us']:6.1f} us, its {r['pinocchio_calls_per_rhs']:.0f} Pinocchio calls "
+              f"{r['pinocchio_us']:5.1f} us: ratio {r['ratio']:.2f}")
+    print(f"System.rhs / fused rhs: {report['system']['rhs_us'] / report['fused']['rhs_us']:.2f}")
+    out = args.out or RESULTS / ("bench_rhs_floor-" + datetime.datetime.now(datetime.timezone.utc)
+                                 .strftime("%Y%m%dT%H%M%SZ") + ".json")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(report, indent=2) + "\n")
+    print(f"wrote {out}")
+
+
+if __name__ == "__main__":
+    main()
