@@ -18,8 +18,6 @@ Prints the machine and versions and writes the figures as JSON to ``--out`` (def
 from __future__ import annotations
 
 import argparse
-import datetime
-import json
 import statistics
 import sys
 from pathlib import Path
@@ -28,7 +26,7 @@ import numpy as np
 import pinocchio as pin
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_solve import RESULTS, machine, machine_text  # noqa: E402
+from bench_solve import machine, machine_text, write_report  # noqa: E402
 from bench_throughput import rhs_against_pinocchio  # noqa: E402
 
 import sts_pin  # noqa: E402
@@ -118,11 +116,7 @@ def main() -> None:
         print(f"{name:7s} rhs {r['rhs_us']:6.1f} us, its {r['pinocchio_calls_per_rhs']:.0f} Pinocchio calls "
               f"{r['pinocchio_us']:5.1f} us: ratio {r['ratio']:.2f}")
     print(f"System.rhs / fused rhs: {report['system']['rhs_us'] / report['fused']['rhs_us']:.2f}")
-    out = args.out or RESULTS / ("bench_rhs_floor-" + datetime.datetime.now(datetime.timezone.utc)
-                                 .strftime("%Y%m%dT%H%M%SZ") + ".json")
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps(report, indent=2) + "\n")
-    print(f"wrote {out}")
+    write_report(report, "bench_rhs_floor", args.out)
 
 
 if __name__ == "__main__":

@@ -81,9 +81,17 @@ def machine_text(info: dict) -> str:
             f"pinocchio {info['pinocchio']}")
 
 
-def _default_out() -> Path:
+def _default_out(name: str = "bench_solve") -> Path:
     stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y%m%dT%H%M%SZ")
-    return RESULTS / f"bench_solve-{stamp}.json"
+    return RESULTS / f"{name}-{stamp}.json"
+
+
+def write_report(report: dict, name: str, out: Path | None = None) -> None:
+    """Write a benchmark's figures as JSON to ``out`` (default ``results/<name>-<UTC time>.json``)."""
+    out = out or _default_out(name)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(report, indent=2) + "\n")
+    print(f"wrote {out}")
 
 
 def main(argv=None) -> int:

@@ -15,8 +15,6 @@ Prints the machine and versions with the figures and writes them as JSON to ``--
 from __future__ import annotations
 
 import argparse
-import datetime
-import json
 import statistics
 import sys
 import tempfile
@@ -26,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_solve import RESULTS, machine  # noqa: E402
+from bench_solve import machine, write_report  # noqa: E402
 
 import sts_pin  # noqa: E402
 from sts_pin import body as body_module  # noqa: E402
@@ -137,11 +135,7 @@ def main() -> None:
               f"{t['cases_per_s']:.2f} cases/s")
     if th:
         print(f"scaling 1 -> 2 workers: {th['scaling']:.2f}x")
-    out = args.out or RESULTS / ("bench_throughput-" + datetime.datetime.now(datetime.timezone.utc)
-                                 .strftime("%Y%m%dT%H%M%SZ") + ".json")
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps(report, indent=2) + "\n")
-    print(f"wrote {out}")
+    write_report(report, "bench_throughput", args.out)
 
 
 if __name__ == "__main__":

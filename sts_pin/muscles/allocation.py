@@ -63,7 +63,13 @@ class ExcitationRule:
     def _kernel(self, G, b):
         """(e, λ, settled) of the compiled method, moving the warm start in place."""
         return allocate(np.ascontiguousarray(G, dtype=float), np.ascontiguousarray(b, dtype=float),
-                        self.eps, self._lower, self._upper, self.max_iterations)
+                        *self.kernel_args)
+
+    @property
+    def kernel_args(self) -> tuple:
+        """(ε, lower mask, upper mask, max iterations): the rule's arguments to the kernels that
+        allocate (:mod:`.kernels`); they move the warm start (the masks) in place."""
+        return self.eps, self._lower, self._upper, self.max_iterations
 
     def _bounded_least_squares(self, G, b):
         """The same optimum by BVLS on [G; √ε I] e ≈ [b; 0]; its active set then gives e and λ

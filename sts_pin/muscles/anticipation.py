@@ -115,8 +115,8 @@ class AnticipatingHillMuscles(HillMuscles):
     def evaluate(self, t, a, u):
         rule = self.ahead_rule
         rate, settled = kernels.ahead_activation_rate(
-            u[_GAIN], u[_BIAS], u[_RATE], self.lookahead, a, rule.eps, rule._lower, rule._upper,
-            rule.max_iterations, *self._act)
+            u[_GAIN], u[_BIAS], u[_RATE], self.lookahead, a, *rule.kernel_args,
+            *self._act)
         if not settled:  # the rule's fallback (BVLS)
             rate = curves.activation_rate_value(self.excitation(u[_GAIN], u[_BIAS], u[_RATE])[0], a, *self._act)
         return rate, {}
@@ -128,8 +128,8 @@ class AnticipatingHillMuscles(HillMuscles):
         """:meth:`partials_reference`, compiled (:func:`.kernels.ahead_partials`)."""
         rule = self.ahead_rule
         ra_a, d_gain, d_bias, settled = kernels.ahead_partials(
-            u[_GAIN], u[_BIAS], u[_RATE], self.lookahead, a, rule.eps, rule._lower, rule._upper,
-            rule.max_iterations, *self._act)
+            u[_GAIN], u[_BIAS], u[_RATE], self.lookahead, a, *rule.kernel_args,
+            *self._act)
         if not settled:
             return self.partials_reference(t, a, u)
         return Partials(dx_dx=np.diag(ra_a),

@@ -139,7 +139,7 @@ class HillMuscles:
         rule = self.rule
         tau, G, b, e, settled = kernels.joint_torque(
             u[_Q], u[_V], a, u[_DEMAND], *self._kernel_mechanics, allocate_now, self.reserves,
-            rule.eps, rule._lower, rule._upper, rule.max_iterations)
+            *rule.kernel_args)
         if not allocate_now:
             return tau, G, b, None
         if not settled:
@@ -169,7 +169,7 @@ class HillMuscles:
         centre, exponents, first, muscle, passive = self._kernel_mechanics
         (dtau_da, dtau, dres_dd, G, b, dG, db, e, de, de_dd, settled) = kernels.torque_partials(
             u[_Q], u[_V], a, u[_DEMAND], centre, exponents, first, self._kernel_second, muscle,
-            passive, self.reserves, rule.eps, rule._lower, rule._upper, rule.max_iterations)
+            passive, self.reserves, *rule.kernel_args)
         if not settled:
             return self.torque_partials_reference(a, u)
         dy_du = {_Q: dtau[:, :3], _V: dtau[:, 3:]}
