@@ -142,3 +142,29 @@ def test_kernel_activation_rate_at_the_bounds(e, a):
     _, ref_e, ref_a = curves.activation_rate(E, A, *MUS._act)
     np.testing.assert_allclose(ra_e, ref_e, rtol=1e-12)
     np.testing.assert_allclose(ra_a, ref_a, rtol=1e-12)
+
+
+def test_components_fall_back_to_bvls_when_the_kernels_do_not_settle():
+    """With no active-set iterations allowed every kernel reports 'not settled': the muscle
+    torque, the activation rate and both partials then come from the BVLS fallback and the
+    numpy definitions, with the numbers of the settled path."""
+    q_deg, v, demand = (85.0, -60.0, 70.0), (0.5, -1.0, 0.8), (40.0, 120.0, -60.0)
+    a = np.linspace(0.05, 0.6, 9)
+    fast = AnticipatingHillMuscles(HillMuscleParameters())
+    slow = AnticipatingHillMuscles(HillMuscleParameters())
+    slow.rule.max_iterations = slow.ahead_rule.max_iterations = 0
+    u = _signals(q_deg, v, demand, a)
+    tau_f, G, b, e_f = fast.joint_torque(a, u)
+    tau_s, _, _, e_s = slow.joint_torque(a, u)
+    np.testing.assert_allclose(e_s, e_f, atol=1e-7)
+    np.testing.assert_allclose(tau_s, tau_f, rtol=1e-7, atol=1e-6)
+    rate = np.array([300.0, -200.0, 100.0])
+    w = {"muscles.gain": G, "muscles.bias": b, "model_a.pid.torque_rate": rate}
+    np.testing.assert_allclose(slow.evaluate(0.0, a, w)[0], fast.evaluate(0.0, a, w)[0], rtol=1e-6, atol=1e-5)
+    assert _well_conditioned(fast, G, b) and _well_conditioned(fast, G, b + fast.lookahead * rate)
+    pairs = [(fast.torque_partials(a, u)[1], slow.torque_partials(a, u)[1]),
+             (fast.partials(0.0, a, w).dx_du, slow.partials(0.0, a, w).dx_du)]
+    for settled, fallback in pairs:
+        for key in settled:
+            scale = 1 + np.abs(settled[key]).max()
+            np.testing.assert_allclose(fallback[key], settled[key], rtol=0, atol=1e-6 * scale, err_msg=key)
