@@ -5,7 +5,9 @@ For ``--muscles none``, ``alternate-hill`` and ``hill`` (LSODA, analytic/chained
 rtol = atol = 1e-6) it reports, in one run of the benchmark: the median solve time over N
 solves (default 5), the rhs and Jacobian calls counted by the system, microseconds per rhs and
 per Jacobian call at a mid-motion state, and the ratio of each solve time to the muscle-less
-one. A run that fails (e.g. nine muscles without reserve actuators) is timed up to its failure
+one. The solves are interleaved (each round solves every model once) and the ``rounds`` column
+gives the range of the per-round ratios, so a change of the machine's load shows as spread
+rather than as a bias. A run that fails (e.g. nine muscles without reserve actuators) is timed up to its failure
 and says when it failed. ``--config`` runs another motion (e.g. ``examples/feasible.json``),
 ``--t-end`` a shorter span, ``--method`` another solver for the muscle runs (the muscle-less
 reference stays the default LSODA). Prints the machine and versions and writes the figures to
@@ -37,29 +39,48 @@ def us_per_call(fn, *args, number=300) -> float:
     return min(timeit.repeat(lambda: fn(*args), number=number, repeat=5)) / number * 1e6
 
 
-def bench(config, repeats: int) -> dict:
-    system, init = build(config)
-    times, stats, failed = [], None, None
+def _timed_solve(system, init, config) -> tuple[float, dict, tuple | None]:
+    start = time.perf_counter()
+    try:
+        _, stats = solve(system, init.x, config)
+        failed = None
+    except SimulationError as exc:
+        failed = (str(exc), exc.time)
+        stats = {"nfev": system.n_rhs, "njev": system.n_jac}
+    return time.perf_counter() - start, stats, failed
+
+
+def bench(configs: list, repeats: int) -> list[dict]:
+    """Time the models' solves interleaved (round k solves every model once), so that a change
+    of the machine's load falls on all of them alike; per model the median, and per round the
+    ratio of each model's solve to the muscle-less one of the same round."""
+    built = [build(c) for c in configs]
+    times = [[] for _ in configs]
+    last = [None] * len(configs)
     for _ in range(repeats):
-        start = time.perf_counter()
-        try:
-            sol, stats = solve(system, init.x, config)
-        except SimulationError as exc:
-            failed = (str(exc), exc.time)
-            stats = {"nfev": system.n_rhs, "njev": system.n_jac}
-        times.append(time.perf_counter() - start)
-    # a mid-motion state: the muscle-less run's at t = 2 s, with this model's own start elsewhere
-    x = init.x.copy()
-    ref_system, ref_init = build(config.replace(muscles="none"))
-    ref, _ = solve(ref_system, ref_init.x, config.replace(muscles="none"))
+        for k, ((system, init), config) in enumerate(zip(built, configs)):
+            seconds, stats, failed = _timed_solve(system, init, config)
+            times[k].append(seconds)
+            last[k] = (stats, failed)
+    # a mid-motion state: the muscle-less run's at t = 2 s, with each model's own start elsewhere
+    ref_system, ref_init = build(configs[0].replace(muscles="none"))
+    ref, _ = solve(ref_system, ref_init.x, configs[0].replace(muscles="none"))
     mid = ref.y[:, min(np.searchsorted(ref.t, 2.0), ref.t.size - 1)]
-    for name in ("model_v", "model_a", "model_a.pid"):
-        x[system.layout.slices[name]] = mid[ref_system.layout.slices[name]]
-    return {"model": config.muscles, "median_solve_s": statistics.median(times),
-            "nfev": stats["nfev"], "njev": stats["njev"], "states": system.layout.size,
-            "us_per_rhs": us_per_call(system.rhs, 2.0, x),
-            "us_per_jacobian": us_per_call(system.jacobian, 2.0, x, number=50),
-            "failed": failed[0] if failed else None, "failed_at_s": failed[1] if failed else None}
+    rows = []
+    for k, ((system, init), config) in enumerate(zip(built, configs)):
+        stats, failed = last[k]
+        x = init.x.copy()
+        for name in ("model_v", "model_a", "model_a.pid"):
+            x[system.layout.slices[name]] = mid[ref_system.layout.slices[name]]
+        ratios = [t / t0 for t, t0 in zip(times[k], times[0])]
+        rows.append({"model": config.muscles, "median_solve_s": statistics.median(times[k]),
+                     "solve_s": times[k], "round_ratios": ratios,
+                     "median_round_ratio": statistics.median(ratios),
+                     "nfev": stats["nfev"], "njev": stats["njev"], "states": system.layout.size,
+                     "us_per_rhs": us_per_call(system.rhs, 2.0, x),
+                     "us_per_jacobian": us_per_call(system.jacobian, 2.0, x, number=50),
+                     "failed": failed[0] if failed else None, "failed_at_s": failed[1] if failed else None})
+    return rows
 
 
 def main() -> None:
@@ -78,22 +99,23 @@ def main() -> None:
         base = base.replace(solver=dataclasses.replace(base.solver, t_end=args.t_end))
     muscled = base if args.method is None else base.replace(
         solver=dataclasses.replace(base.solver, method=args.method))
-    rows = [bench((base if m == "none" else muscled).replace(muscles=m), args.repeats)
-            for m in MUSCLE_MODELS]
+    rows = bench([(base if m == "none" else muscled).replace(muscles=m) for m in MUSCLE_MODELS],
+                 args.repeats)
     for r, m in zip(rows, MUSCLE_MODELS):
         r["method"] = (base if m == "none" else muscled).solver.method
     ref = rows[0]["median_solve_s"]
     info = machine()
     print(machine_text(info))
     print(f"{args.config or 'default'} motion, {base.solver.t_end:g} s, rtol = atol = "
-          f"{base.solver.rtol:g}, median of {args.repeats} solves")
-    print(f"{'muscles':15s} {'method':>6s} {'states':>6s} {'solve s':>8s} {'x none':>7s} {'nfev':>6s} "
-          f"{'njev':>5s} {'us/rhs':>7s} {'us/jac':>7s}  note")
+          f"{base.solver.rtol:g}, median of {args.repeats} solves, interleaved")
+    print(f"{'muscles':15s} {'method':>6s} {'states':>6s} {'solve s':>8s} {'x none':>7s} {'rounds':>11s} "
+          f"{'nfev':>6s} {'njev':>5s} {'us/rhs':>7s} {'us/jac':>7s}  note")
     for r in rows:
         r["ratio_to_none"] = r["median_solve_s"] / ref
         note = f"FAILED at {r['failed_at_s']:.2f} s (timed to the failure)" if r["failed"] else ""
+        spread = f"{min(r['round_ratios']):.2f}-{max(r['round_ratios']):.2f}"
         print(f"{r['model']:15s} {r['method']:>6s} {r['states']:6d} {r['median_solve_s']:8.3f} {r['ratio_to_none']:7.2f} "
-              f"{r['nfev']:6d} {r['njev']:5d} {r['us_per_rhs']:7.1f} {r['us_per_jacobian']:7.1f}  {note}")
+              f"{spread:>11s} {r['nfev']:6d} {r['njev']:5d} {r['us_per_rhs']:7.1f} {r['us_per_jacobian']:7.1f}  {note}")
     import datetime
     stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y%m%dT%H%M%SZ")
     RESULTS.mkdir(exist_ok=True)
