@@ -6,13 +6,15 @@ activation rate) is some 40 small numpy operations per call at ~1 µs each, abou
 150 µs rhs, and the two allocations per call are a loop that numpy cannot vectorise.
 Measured before this module (docs/MUSCLES.md §Speed): the nine-muscle run took 7.5× the
 muscle-less one, rhs 148 µs, of which mechanics 30 µs and two allocations 2 × 20-40 µs. Here
-they are loops over muscles on the same formulas, 1-3 µs a call.
+they are loops over muscles on the same formulas: mechanics 3.5 µs, an allocation 2 µs, the
+torque partials 16 µs (216 in numpy).
 
 The readable definitions stay where they were and are the reference the tests hold these to
 (to rounding): :meth:`~sts_pin.muscles.hill.HillMuscles.mechanics` and :mod:`.curves` for the
 fibre mechanics (De Groote 2016 with Moco's constants; :data:`CURVES` packs them),
 :mod:`.allocation` for the rule (its docstring states the problem and the active-set method).
-``cache=True``: compiled once per machine (about 5 s), then loaded from ``__pycache__``.
+``cache=True``: compiled on a machine's first muscle run (about 19 s), then loaded from
+``__pycache__`` (about 0.3 s).
 """
 from __future__ import annotations
 
