@@ -95,6 +95,8 @@ class System:
         self._linear_items = list(self._linear_signals.items())
         self.n_rhs = 0
         self.n_jac = 0
+        self._last = None
+        """(t, x, signals) of the last rhs call, which the Jacobian reuses at the same point."""
 
     def tolerance_scale(self) -> np.ndarray | None:
         """Per-state multiplier of the solver's absolute tolerance (a component's
@@ -164,7 +166,10 @@ class System:
 
     def rhs(self, t: float, x: np.ndarray) -> np.ndarray:
         self.n_rhs += 1
-        return self._evaluate(t, x)[0]
+        x = x.copy()  # the kept signals are views of it: the solver may reuse its own array
+        dx, sig = self._evaluate(t, x)
+        self._last = (t, x, sig)
+        return dx
 
     def signals(self, t: float, x: np.ndarray, names: tuple[str, ...] | None = None) -> dict[str, np.ndarray]:
         """Every named signal at (t, x), e.g. ``model_a.pid.torque``; with ``names``, those and
@@ -190,7 +195,11 @@ class System:
         """∂(rhs)/∂x, chained from each component's own partials."""
         self.n_jac += 1
         n = self.layout.size
-        sig = self.signals(t, x)
+        last = self._last
+        if last is not None and last[0] == t and np.array_equal(last[1], x):
+            sig = last[2]  # LSODA asks for the Jacobian where it last evaluated the rhs
+        else:
+            sig = self.signals(t, x)
         cols = self._state_signals          # a state-copy signal's du/dx selects these columns
         linear = self._linear_signals       # a linear state signal's du/dx is its matrix
         dsig: dict[str, np.ndarray] = {}    # du/dx of the other signals that depend on x
