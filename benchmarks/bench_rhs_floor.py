@@ -5,13 +5,14 @@ process and at the same 40 states of a default run (rigid, seat and seat plan on
 
 - ``System.rhs``, the package's component-by-component rhs;
 - a fused rhs written here by hand for this one configuration: every component's arithmetic
-  inlined in Python floats, no signal dictionary, no per-component slicing (checked equal to
-  ``System.rhs`` to 1e-12 before it is timed). It is the pure-Python floor of this rhs, not code
-  the package uses;
+  inlined in Python floats, no signal dictionary, no per-component slicing;
+- the same unrolled by hand: one scalar variable per joint, the cushions evaluated only outside
+  their limits. Both are checked equal to ``System.rhs`` to 1e-12 before they are timed; they
+  are this rhs's pure-Python floor, not code the package uses;
 - the Pinocchio calls each makes (recorded, then replayed alone, as bench_throughput.py does).
 
-If even the fused rhs is well over 3× its Pinocchio calls, the target needs the Python glue
-around Pinocchio compiled (the calls cannot be made from numba), not a leaner Python layer.
+The component system costs about twice the fused rhs; only the hand-unrolled one comes near 3×
+its Pinocchio calls (the calls cannot be made from numba, so that is as far as Python goes).
 Prints the machine and versions and writes the figures as JSON to ``--out`` (default
 ``benchmarks/results/bench_rhs_floor-<UTC time>.json``, git-ignored).
 """
@@ -83,6 +84,60 @@ def fused_rhs(system):
     return rhs
 
 
+def unrolled_rhs(system):
+    """:func:`fused_rhs` unrolled by hand: one scalar variable per joint, the cushions evaluated
+    only outside their limits, the COM force scaled once: what hand-unrolling buys."""
+    mv, ma = system["model_v"].model, system["model_a"].model
+    bv, ba = mv.body, ma.body
+    traj, pd, plan, seat, pid = system.trajectory, mv.pd, mv.seat_plan, ma.seat, system["model_a.pid"]
+    (kp0, kp1, kp2), (kd0, kd1, kd2), (ki0, ki1, ki2) = pid._kp, pid._kd, pid._ki
+    share, (fx0, fy0) = bv._moving_share, bv._foot_term
+    (rv0, rv1, rv2), (ra0, ra1, ra2) = mv._learned_damping, ma._damping
+    cv, ca = mv.cushion, ma.cushion
+    lov, hiv, loa, hia = cv._lower, cv._upper, ca._lower, ca._upper
+    m_v, d_v, m_a, d_a = bv.model, bv.data, ba.model, ba.data
+    hip_v, hip_a = bv._hip, ba._hip
+    hvm, hvd, ham, had = hip_v.model, hip_v.data, hip_a.model, hip_a.data
+    com_v, hip_v_com, hip_a_com = d_v.com[0], hip_v.data.com[0], hip_a.data.com[0]
+    K, C = pd.stiffness, pd.damping
+    t_plan = plan.t_end if plan is not None else -np.inf
+    arr = np.array
+    def rhs(t, x):
+        q0, q1, q2, w0, w1, w2, a0, a1, a2, u0, u1, u2, z0, z1, z2 = x.tolist()
+        px, py, pvx, pvy = traj(t)
+        (j00, j01, j02), (j10, j11, j12), _ = pin.jacobianCenterOfMass(m_v, d_v, x[0:3]).tolist()
+        cx, cy, _ = com_v.tolist()
+        vcx = share * (j00 * w0 + j01 * w1 + j02 * w2)
+        vcy = share * (j10 * w0 + j11 * w1 + j12 * w2)
+        fx = share * (K * (px - (share * cx + fx0)) + C * (pvx - vcx))
+        fy = share * (K * (py - (share * cy + fy0)) + C * (pvy - vcy))
+        t0 = j00 * fx + j10 * fy - rv0 * w0
+        t1 = j01 * fx + j11 * fy - rv1 * w1
+        t2 = j02 * fx + j12 * fy - rv2 * w2
+        if not (lov[0] <= q0 <= hiv[0] and lov[1] <= q1 <= hiv[1] and lov[2] <= q2 <= hiv[2]):
+            c0, c1, c2 = cv.torque_values([q0, q1, q2], [w0, w1, w2])
+            t0, t1, t2 = t0 + c0, t1 + c1, t2 + c2
+        if t < t_plan:
+            _, (h0, h1, h2), _ = pin.jacobianCenterOfMass(hvm, hvd, x[0:3]).tolist()
+            f, _ = plan.force(t, hip_v_com[1], h0 * w0 + h1 * w1 + h2 * w2)
+            t0, t1, t2 = t0 + h0 * f, t1 + h1 * f, t2 + h2 * f
+        b0, b1, b2 = pin.aba(m_v, d_v, x[0:3], x[3:6], arr((t0, t1, t2))).tolist()
+        e0, e1, e2 = q0 - a0, q1 - a1, q2 - a2
+        s0 = kp0 * e0 + kd0 * (w0 - u0) + ki0 * z0 - ra0 * u0
+        s1 = kp1 * e1 + kd1 * (w1 - u1) + ki1 * z1 - ra1 * u1
+        s2 = kp2 * e2 + kd2 * (w2 - u2) + ki2 * z2 - ra2 * u2
+        if not (loa[0] <= a0 <= hia[0] and loa[1] <= a1 <= hia[1] and loa[2] <= a2 <= hia[2]):
+            c0, c1, c2 = ca.torque_values([a0, a1, a2], [u0, u1, u2])
+            s0, s1, s2 = s0 + c0, s1 + c1, s2 + c2
+        _, (h0, h1, h2), _ = pin.jacobianCenterOfMass(ham, had, x[6:9]).tolist()
+        f = seat.force(hip_a_com[1], h0 * u0 + h1 * u1 + h2 * u2)[0] if seat is not None else 0.0
+        if f:
+            s0, s1, s2 = s0 + h0 * f, s1 + h1 * f, s2 + h2 * f
+        c0, c1, c2 = pin.aba(m_a, d_a, x[6:9], x[9:12], arr((s0, s1, s2))).tolist()
+        return arr((w0, w1, w2, b0, b1, b2, u0, u1, u2, c0, c1, c2, e0, e1, e2))
+    return rhs
+
+
 class _Rhs:
     """An object with ``rhs`` (what rhs_against_pinocchio times)."""
 
@@ -101,21 +156,22 @@ def main() -> None:
     sol, _ = solve(system, init.x, config)
     idx = np.linspace(0, sol.y.shape[1] - 1, 40).astype(int)
     states = [(float(sol.t[i]), sol.y[:, i].copy()) for i in idx]
-    fused = fused_rhs(system)
-    worst = max(float(np.max(np.abs(fused(t, x) - system.rhs(t, x)) / (1 + np.abs(system.rhs(t, x)))))
-                for t, x in states)
-    if worst > 1e-12:
-        raise SystemExit(f"the fused rhs differs from System.rhs by {worst:.2e}")
+    variants = {"fused": fused_rhs(system), "unrolled": unrolled_rhs(system)}
+    worst = {name: max(float(np.max(np.abs(fn(t, x) - system.rhs(t, x)) / (1 + np.abs(system.rhs(t, x)))))
+                       for t, x in states) for name, fn in variants.items()}
+    for name, w in worst.items():
+        if w > 1e-12:
+            raise SystemExit(f"the {name} rhs differs from System.rhs by {w:.2e}")
     report = {"machine": machine(), "max_relative_difference": worst,
               "system": rhs_against_pinocchio(system, states),
-              "fused": rhs_against_pinocchio(_Rhs(fused), states)}
+              **{name: rhs_against_pinocchio(_Rhs(fn), states) for name, fn in variants.items()}}
     print(machine_text(report["machine"]))
-    print(f"fused rhs equals System.rhs to {worst:.1e} (relative) at {len(states)} states")
-    for name in ("system", "fused"):
+    print(f"the fused and unrolled rhs equal System.rhs to {max(worst.values()):.1e} (relative) "
+          f"at {len(states)} states")
+    for name in ("system", "fused", "unrolled"):
         r = report[name]
-        print(f"{name:7s} rhs {r['rhs_us']:6.1f} us, its {r['pinocchio_calls_per_rhs']:.0f} Pinocchio calls "
+        print(f"{name:8s} rhs {r['rhs_us']:6.1f} us, its {r['pinocchio_calls_per_rhs']:.0f} Pinocchio calls "
               f"{r['pinocchio_us']:5.1f} us: ratio {r['ratio']:.2f}")
-    print(f"System.rhs / fused rhs: {report['system']['rhs_us'] / report['fused']['rhs_us']:.2f}")
     write_report(report, "bench_rhs_floor", args.out)
 
 
