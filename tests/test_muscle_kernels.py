@@ -20,7 +20,7 @@ rates = st.tuples(*[st.floats(-4, 4)] * 3)
 demands = st.tuples(*[st.floats(-300, 300)] * 3)
 
 
-def _signals(q_deg, v, demand, a, muscles=MUS):
+def _signals(q_deg, v, demand, a):
     q = np.radians(q_deg)
     return {"model_a.q": q, "model_a.v": np.array(v, dtype=float),
             "model_a.pid.torque": np.array(demand, dtype=float), "muscles.activation": a}

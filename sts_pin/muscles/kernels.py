@@ -142,6 +142,48 @@ def moment_arms(q, centre, exponents, first, n):
 
 
 @njit(cache=True)
+def _fibre(w, rv, i, muscle, passive_consts):
+    """Muscle i's (active, passive) force along the tendon (N) and their partials with respect
+    to w = L − l_s and to dL/dt (of :meth:`HillMuscles.mechanics` and ``_mechanics_partials``),
+    with ``rv`` = R_i·ω = −dL/dt."""
+    pe_scale, pe_rate, pe_shift, beta = passive_consts[0], passive_consts[1], passive_consts[2], passive_consts[3]
+    lm = math.sqrt(muscle[1, i] + w * w)
+    cos = w / lm
+    ln_raw = lm * muscle[2, i]
+    ln = min(max(ln_raw, LN_MIN), LN_MAX)
+    inside = 1.0 if LN_MIN < ln_raw < LN_MAX else 0.0  # the curves are held outside
+    neg_inv_vs = muscle[3, i]                           # −1/(v_max l_opt)
+    vn = rv * cos * neg_inv_vs
+    fl, dfl = 0.0, 0.0
+    for k in range(3):
+        b2, b3, b4 = CURVES[3 + k], CURVES[6 + k], CURVES[9 + k]
+        dd = ln - b2
+        ww = b3 + b4 * ln
+        z = dd / ww
+        gk = CURVES[k] * math.exp(-0.5 * z * z)
+        fl += gk
+        dfl -= gk * z * (ww - dd * b4) / (ww * ww)
+    dfl *= inside
+    u = CURVES[13] * vn + CURVES[14]
+    fv = CURVES[12] * math.asinh(u) + CURVES[15]
+    dfv = CURVES[12] * CURVES[13] / math.sqrt(u * u + 1.0)
+    ex = pe_scale * math.exp(pe_rate * ln)
+    ps_fpe, ps_dfpe = ex + pe_shift, ex * pe_rate * inside
+    fmax = muscle[4, i]
+    active = fmax * cos * fl * fv
+    passive = fmax * cos * (ps_fpe + beta * vn)
+    dcos_dw = (1.0 - cos * cos) / lm
+    dln_dw = cos * muscle[2, i]
+    dvn_dw = rv * dcos_dw * neg_inv_vs
+    dvn_dv = -cos * neg_inv_vs
+    dA_dw = fmax * (dcos_dw * fl * fv + cos * dfl * dln_dw * fv + cos * fl * dfv * dvn_dw)
+    dA_dv = fmax * cos * fl * dfv * dvn_dv
+    dP_dw = fmax * (dcos_dw * (ps_fpe + beta * vn) + cos * (ps_dfpe * dln_dw + beta * dvn_dw))
+    dP_dv = fmax * cos * beta * dvn_dv
+    return active, passive, dA_dw, dA_dv, dP_dw, dP_dv
+
+
+@njit(cache=True)
 def mechanics(q, v, centre, exponents, first, muscle, passive_consts):
     """(R n × 3, active n, passive n) of :meth:`HillMuscles.fast_mechanics`.
 
@@ -149,22 +191,10 @@ def mechanics(q, v, centre, exponents, first, muscle, passive_consts):
     F_max (N); ``passive_consts``: the folded f_PE scale, rate and shift, the fibre damping."""
     n = muscle.shape[1]
     L, R = moment_arms(q, centre, exponents, first, n)
-    pe_scale, pe_rate, pe_shift, beta = passive_consts[0], passive_consts[1], passive_consts[2], passive_consts[3]
     active, passive = np.empty(n), np.empty(n)
     for i in range(n):
-        w = L[i] - muscle[0, i]
-        lm = math.sqrt(muscle[1, i] + w * w)
-        cos = w / lm
-        ln = min(max(lm * muscle[2, i], LN_MIN), LN_MAX)
-        vn = (R[i, 0] * v[0] + R[i, 1] * v[1] + R[i, 2] * v[2]) * cos * muscle[3, i]
-        fl = 0.0
-        for k in range(3):
-            z = (ln - CURVES[3 + k]) / (CURVES[6 + k] + CURVES[9 + k] * ln)
-            fl += CURVES[k] * math.exp(-0.5 * z * z)
-        fv = CURVES[12] * math.asinh(CURVES[13] * vn + CURVES[14]) + CURVES[15]
-        k_ = muscle[4, i] * cos
-        active[i] = k_ * fl * fv
-        passive[i] = k_ * (pe_scale * math.exp(pe_rate * ln) + pe_shift + beta * vn)
+        rv = R[i, 0] * v[0] + R[i, 1] * v[1] + R[i, 2] * v[2]
+        active[i], passive[i] = _fibre(L[i] - muscle[0, i], rv, i, muscle, passive_consts)[:2]
     return R, active, passive
 
 
@@ -232,13 +262,24 @@ def _inv3(K):
 
 
 @njit(cache=True)
+def _free_inverse(G, eps, lower, upper):
+    """(K⁻¹, P = G_fᵀ K⁻¹ with zero rows off the free set) for K = G_f G_fᵀ + ε I."""
+    n = G.shape[1]
+    H = _inv3(_gram(G, eps, lower, upper))
+    P = np.zeros((n, 3))
+    for i in range(n):
+        if not (lower[i] or upper[i]):
+            for j in range(3):
+                P[i, j] = G[0, i] * H[0, j] + G[1, i] * H[1, j] + G[2, i] * H[2, j]
+    return H, P
+
+
+@njit(cache=True)
 def _allocation_partials(G, e, lower, upper, lam, eps, dG, db):
     """(de n × P, de/db n × 3) of :meth:`.allocation.ExcitationRule.partials`."""
     n, P = G.shape[1], db.shape[0]
-    K = _gram(G, eps, lower, upper)
-    H = _inv3(K)
+    H, de_db = _free_inverse(G, eps, lower, upper)
     de = np.zeros((n, P))
-    de_db = np.zeros((n, 3))
     inner = np.empty(3)
     for p in range(P):
         for j in range(3):
@@ -256,10 +297,6 @@ def _allocation_partials(G, e, lower, upper, lam, eps, dG, db):
             if not (lower[m] or upper[m]):
                 de[m, p] = (dG[p, 0, m] * lam[0] + dG[p, 1, m] * lam[1] + dG[p, 2, m] * lam[2]
                             + G[0, m] * Hi[0] + G[1, m] * Hi[1] + G[2, m] * Hi[2])
-    for m in range(n):
-        if not (lower[m] or upper[m]):
-            for j in range(3):
-                de_db[m, j] = G[0, m] * H[0, j] + G[1, m] * H[1, j] + G[2, m] * H[2, j]
     return de, de_db
 
 
@@ -272,7 +309,6 @@ def torque_partials(q, v, a, demand, centre, exponents, first, second, muscle, p
     n = muscle.shape[1]
     L, R = moment_arms(q, centre, exponents, first, n)
     out2 = second @ _monomials(q, centre, exponents)   # rows (j, k, muscle): ∂R[i, j]/∂θ_k
-    pe_scale, pe_rate, pe_shift, beta = passive_consts[0], passive_consts[1], passive_consts[2], passive_consts[3]
     active, passive = np.empty(n), np.empty(n)
     dA, dP = np.zeros((n, 6)), np.zeros((n, 6))
     dR = np.empty((n, 3, 3))
@@ -280,41 +316,10 @@ def torque_partials(q, v, a, demand, centre, exponents, first, second, muscle, p
         for j in range(3):
             for k in range(3):
                 dR[i, j, k] = out2[(j * 3 + k) * n + i]
-        w = L[i] - muscle[0, i]
-        lm = math.sqrt(muscle[1, i] + w * w)
-        cos = w / lm
-        ln_raw = lm * muscle[2, i]
-        ln = min(max(ln_raw, LN_MIN), LN_MAX)
-        inside = 1.0 if LN_MIN < ln_raw < LN_MAX else 0.0
-        vmt = -(R[i, 0] * v[0] + R[i, 1] * v[1] + R[i, 2] * v[2])
-        neg_inv_vs = muscle[3, i]                 # −1/(v_max l_opt)
-        vn = -vmt * cos * neg_inv_vs
-        fl, dfl = 0.0, 0.0
-        for k in range(3):
-            b2, b3, b4 = CURVES[3 + k], CURVES[6 + k], CURVES[9 + k]
-            dd = ln - b2
-            ww = b3 + b4 * ln
-            z = dd / ww
-            gk = CURVES[k] * math.exp(-0.5 * z * z)
-            fl += gk
-            dfl -= gk * z * (ww - dd * b4) / (ww * ww)
-        dfl *= inside
-        u = CURVES[13] * vn + CURVES[14]
-        fv = CURVES[12] * math.asinh(u) + CURVES[15]
-        dfv = CURVES[12] * CURVES[13] / math.sqrt(u * u + 1.0)
-        ex = pe_scale * math.exp(pe_rate * ln)
-        ps_fpe, ps_dfpe = ex + pe_shift, ex * pe_rate * inside
-        fmax = muscle[4, i]
-        active[i] = fmax * cos * fl * fv
-        passive[i] = fmax * cos * (ps_fpe + beta * vn)
-        dcos_dw = (1.0 - cos * cos) / lm
-        dln_dw = cos * muscle[2, i]
-        dvn_dw = -vmt * dcos_dw * neg_inv_vs
-        dvn_dv = -cos * neg_inv_vs
-        dA_dw = fmax * (dcos_dw * fl * fv + cos * dfl * dln_dw * fv + cos * fl * dfv * dvn_dw)
-        dA_dv = fmax * cos * fl * dfv * dvn_dv
-        dP_dw = fmax * (dcos_dw * (ps_fpe + beta * vn) + cos * (ps_dfpe * dln_dw + beta * dvn_dw))
-        dP_dv = fmax * cos * beta * dvn_dv
+        rv = R[i, 0] * v[0] + R[i, 1] * v[1] + R[i, 2] * v[2]
+        active[i], passive[i], dA_dw, dA_dv, dP_dw, dP_dv = _fibre(
+            L[i] - muscle[0, i], rv, i, muscle, passive_consts)
+        # directions θ_k: dw/dθ_k = −R_ik, d(dL/dt)/dθ_k = −Σ_j ∂R_ij/∂θ_k ω_j; ω_k: −R_ik
         for k in range(3):
             dw = -R[i, k]
             dvmt = -(dR[i, 0, k] * v[0] + dR[i, 1, k] * v[1] + dR[i, 2, k] * v[2])
@@ -394,13 +399,7 @@ def ahead_partials(G, b, rate, lookahead, a, eps, lower, upper, max_iterations,
     ra_e, ra_a = activation_rate_partials(e, a, tau_act, tau_deact, smoothing)
     if not settled:
         return ra_a, dGain, dBias, False
-    K = _gram(G, eps, lower, upper)
-    H = _inv3(K)
-    Pm = np.zeros((n, 3))                 # G_fᵀ K⁻¹, zero rows off the free set
-    for i in range(n):
-        if not (lower[i] or upper[i]):
-            for j in range(3):
-                Pm[i, j] = G[0, i] * H[0, j] + G[1, i] * H[1, j] + G[2, i] * H[2, j]
+    Pm = _free_inverse(G, eps, lower, upper)[1]
     for i in range(n):
         if lower[i] or upper[i]:
             continue                      # a muscle at a bound does not move
