@@ -142,6 +142,7 @@ def build(config: SimulationConfig, checks: bool = True) -> tuple[System, Initia
                                                                     hold, trajectory)
     actuator = make_actuator(config)
     system = assemble(model_v, model_a, pid, trajectory, actuator, assist)
+    system.use_fused(config.solver.fused_rhs)
     parts = {model_v.name: start_v, model_a.name: start_a, pid.name: pid.integral_for(hold)}
     if actuator is not None:
         parts[actuator.name] = actuator.initial_state(q0, np.zeros(3), hold)

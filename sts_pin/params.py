@@ -758,6 +758,10 @@ class SolverParameters:
     """Absolute tolerance (rad, rad/s, rad s), in [1e-12, 1e-2]."""
     analytic_jacobian: bool = True
     """Give the implicit methods the analytic Jacobian (else scipy differences the rhs)."""
+    fused_rhs: bool = True
+    """Evaluate the rhs in one fused, compiled pass (:mod:`sts_pin.fused`) where the run's
+    structure is covered (rigid joints, muscles none or hill); the same numbers as the
+    components', to rounding. false: always component by component."""
     max_rhs_calls: int = 200_000
     """Budget: the solve stops with an error after this many right-hand-side calls."""
     max_wall_seconds: float = 120.0
@@ -776,8 +780,9 @@ class SolverParameters:
             raise ParameterError(f"method must be one of {', '.join(METHODS)}, got {self.method!r}")
         _in_range("rtol", self.rtol, 1e-12, 1e-2)
         _in_range("atol", self.atol, 1e-12, 1e-2)
-        if not isinstance(self.analytic_jacobian, bool):
-            raise ParameterError(f"analytic_jacobian must be true or false, got {self.analytic_jacobian!r}")
+        for name in ("analytic_jacobian", "fused_rhs"):
+            if not isinstance(getattr(self, name), bool):
+                raise ParameterError(f"{name} must be true or false, got {getattr(self, name)!r}")
         if isinstance(self.max_rhs_calls, bool) or not isinstance(self.max_rhs_calls, int):
             raise ParameterError(f"max_rhs_calls must be an integer, got {self.max_rhs_calls!r}")
         _in_range("max_rhs_calls", self.max_rhs_calls, 1000, 1e9)

@@ -97,6 +97,13 @@ class System:
         self.n_jac = 0
         self._last = None
         """(t, x, signals) of the last rhs call, which the Jacobian reuses at the same point."""
+        self.fused = None
+        """A :class:`~sts_pin.fused.FusedRhs` the rhs uses instead of the components, or None."""
+
+    def use_fused(self, on: bool = True) -> None:
+        """Evaluate the rhs fused (:mod:`sts_pin.fused`) when this structure is covered."""
+        from .fused import fuse
+        self.fused = fuse(self) if on else None
 
     def tolerance_scale(self) -> np.ndarray | None:
         """Per-state multiplier of the solver's absolute tolerance (a component's
@@ -167,6 +174,10 @@ class System:
     def rhs(self, t: float, x: np.ndarray) -> np.ndarray:
         self.n_rhs += 1
         x = x.copy()  # the kept signals are views of it: the solver may reuse its own array
+        if self.fused is not None:
+            dx = self.fused.rhs(t, x)
+            self._last = (t, x, None)  # its signals, should the Jacobian ask here
+            return dx
         dx, sig = self._evaluate(t, x)
         self._last = (t, x, sig)
         return dx
@@ -197,7 +208,8 @@ class System:
         n = self.layout.size
         last = self._last
         if last is not None and last[0] == t and np.array_equal(last[1], x):
-            sig = last[2]  # LSODA asks for the Jacobian where it last evaluated the rhs
+            # LSODA asks for the Jacobian where it last evaluated the rhs
+            sig = last[2] if last[2] is not None else self.fused.signals(self._state_values(last[1]))
         else:
             sig = self.signals(t, x)
         cols = self._state_signals          # a state-copy signal's du/dx selects these columns

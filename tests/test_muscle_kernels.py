@@ -1,4 +1,4 @@
-"""The compiled muscle kernels (sts_pin/muscles/kernels.py) against their readable definitions:
+"""The compiled muscle kernels (sts_pin/kernels/muscles.py) against their readable definitions:
 the numpy fibre mechanics and curves, scipy's bounded least squares for the allocation, and the
 numpy partials, at sampled postures, velocities, activations and demands (edges included: fibres
 outside Moco's length range, muscles at both bounds, demands beyond the muscles)."""
@@ -7,7 +7,8 @@ import pytest
 from hypothesis import assume, given, settings, strategies as st
 from scipy.optimize import lsq_linear
 
-from sts_pin.muscles import curves, kernels
+from sts_pin.kernels import muscles as kernels
+from sts_pin.muscles import curves
 from sts_pin.muscles.anticipation import AnticipatingHillMuscles
 from sts_pin.muscles.hill import HillMuscles
 from sts_pin.params import HillMuscleParameters

@@ -31,7 +31,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..components import Partials
-from . import curves, kernels
+from ..kernels import muscles as kernels
+from . import curves
 from .allocation import ExcitationRule, inv3
 from .hill import _DEMAND, _Q, _V, HillMuscles
 
@@ -113,19 +114,22 @@ class AnticipatingHillMuscles(HillMuscles):
         return self.ahead_rule.solve(G, b + self.lookahead * rate)
 
     def evaluate(self, t, a, u):
-        rule = self.ahead_rule
-        rate, settled = kernels.ahead_activation_rate(
-            u[_GAIN], u[_BIAS], u[_RATE], self.lookahead, a, *rule.kernel_args,
-            *self._act)
-        if not settled:  # the rule's fallback (BVLS)
-            rate = curves.activation_rate_value(self.excitation(u[_GAIN], u[_BIAS], u[_RATE])[0], a, *self._act)
-        return rate, {}
+        return self.activation_rate_at(u[_GAIN], u[_BIAS], u[_RATE], a), {}
+
+    def activation_rate_at(self, G, b, rate, a):
+        """ȧ (1/s) for the allocation problem (G, b), dτ_d/dt and the activations a. Compiled
+        (:func:`sts_pin.kernels.muscles.ahead_activation_rate`); the rule's fallback (BVLS)."""
+        da, settled = kernels.ahead_activation_rate(G, b, rate, self.lookahead, a,
+                                                    *self.ahead_rule.kernel_args, *self._act)
+        if not settled:
+            da = curves.activation_rate_value(self.excitation(G, b, rate)[0], a, *self._act)
+        return da
 
     def output_signals(self, t, a, u):
         return {}
 
     def partials(self, t, a, u) -> Partials:
-        """:meth:`partials_reference`, compiled (:func:`.kernels.ahead_partials`)."""
+        """:meth:`partials_reference`, compiled (:func:`sts_pin.kernels.muscles.ahead_partials`)."""
         rule = self.ahead_rule
         ra_a, d_gain, d_bias, settled = kernels.ahead_partials(
             u[_GAIN], u[_BIAS], u[_RATE], self.lookahead, a, *rule.kernel_args,

@@ -23,7 +23,8 @@ import numpy as np
 
 from ..components import Partials
 from ..params import JOINTS, HillMuscleParameters, ParameterError
-from . import curves, kernels
+from ..kernels import muscles as kernels
+from . import curves
 from .allocation import ExcitationRule
 from .geometry import MuscleGeometry
 
@@ -128,17 +129,21 @@ class HillMuscles:
     # -- component interface ---------------------------------------------------------------
     def fast_mechanics(self, q, v):
         """(R, active, passive) of :meth:`mechanics` with its constants folded and no partials
-        (the rhs path; compiled, :func:`.kernels.mechanics`)."""
+        (the rhs path; compiled, :func:`sts_pin.kernels.muscles.mechanics`)."""
         return kernels.mechanics(q, v, *self._kernel_mechanics)
 
     def joint_torque(self, a, u):
         """(τ = Rᵀ F plus the reserves' b − G e, G, b, e) on the rhs path; e = a*(b), the
-        allocation of the demand now (computed only where something reads it). Compiled
-        (:func:`.kernels.joint_torque`); the rule's fallback (BVLS) should it not settle."""
+        allocation of the demand now (computed only where something reads it)."""
+        return self.joint_torque_at(u[_Q], u[_V], a, u[_DEMAND])
+
+    def joint_torque_at(self, q, v, a, demand):
+        """:meth:`joint_torque` at (θ_A, ω_A, a, τ_d). Compiled
+        (:func:`sts_pin.kernels.muscles.joint_torque`); the rule's fallback (BVLS) should it not settle."""
         allocate_now = self.reserves or self.excites_now
         rule = self.rule
         tau, G, b, e, settled = kernels.joint_torque(
-            u[_Q], u[_V], a, u[_DEMAND], *self._kernel_mechanics, allocate_now, self.reserves,
+            q, v, a, demand, *self._kernel_mechanics, allocate_now, self.reserves,
             *rule.kernel_args)
         if not allocate_now:
             return tau, G, b, None
@@ -164,7 +169,7 @@ class HillMuscles:
         return (db - dG @ e).T - G @ de, self._eye3 - G @ de_dd
 
     def torque_partials(self, a, u):
-        """:meth:`torque_partials_reference`, compiled (:func:`.kernels.torque_partials`)."""
+        """:meth:`torque_partials_reference`, compiled (:func:`sts_pin.kernels.muscles.torque_partials`)."""
         rule = self.rule
         centre, exponents, first, muscle, passive = self._kernel_mechanics
         (dtau_da, dtau, dres_dd, G, b, dG, db, e, de, de_dd, settled) = kernels.torque_partials(

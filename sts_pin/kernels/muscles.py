@@ -1,4 +1,4 @@
-"""Compiled (numba) kernels of the rigid-tendon muscles' right-hand-side path, in one place.
+"""Compiled (numba) kernels of the rigid-tendon muscles' right-hand-side path.
 
 Why compiled: every other part of the package is numpy on the joints' three elements or plain
 Python floats, but the nine muscles' rhs path (fibre mechanics, the allocation's active set, the
@@ -10,9 +10,9 @@ they are loops over muscles on the same formulas: mechanics 3.5 µs, an allocati
 torque partials 16 µs (216 in numpy).
 
 The readable definitions stay where they were and are the reference the tests hold these to
-(to rounding): :meth:`~sts_pin.muscles.hill.HillMuscles.mechanics` and :mod:`.curves` for the
+(to rounding): :meth:`~sts_pin.muscles.hill.HillMuscles.mechanics` and :mod:`sts_pin.muscles.curves` for the
 fibre mechanics (De Groote 2016 with Moco's constants; :data:`CURVES` packs them),
-:mod:`.allocation` for the rule (its docstring states the problem and the active-set method).
+:mod:`sts_pin.muscles.allocation` for the rule (its docstring states the problem and the active-set method).
 ``cache=True``: compiled on a machine's first muscle run (about 19 s), then loaded from
 ``__pycache__`` (about 0.3 s).
 """
@@ -23,7 +23,7 @@ import math
 import numpy as np
 from numba import njit
 
-from . import curves
+from ..muscles import curves
 
 CURVES = np.array([*curves.B1, *curves.B2, *curves.B3, *curves.B4,
                    curves.D1, curves.D2, curves.D3, curves.D4])

@@ -1,0 +1,157 @@
+"""The rigid chain's rhs in one pass: what :meth:`System.rhs <sts_pin.system.System.rhs>`
+computes component by component, fused, its arithmetic compiled (:mod:`sts_pin.kernels.chain`).
+
+Why (issue 11: the rhs within 3× the cost of its own Pinocchio calls; measured in
+``benchmarks/bench_rhs_floor.py``): Pinocchio's two ABAs and two or three COM Jacobians cost
+6-8 µs per call, the component rhs around it 45-60 µs. Written out in Python floats with no
+components it is still 3.8× its Pinocchio calls, unrolled by hand 3.0-3.5×: the rest is Python
+arithmetic between the calls, which numba cannot make. Here each stretch of arithmetic between
+two Pinocchio calls is one compiled kernel, so a call is Pinocchio's work plus a handful of
+dispatches (about 2× in the benchmark).
+
+It covers the structures most runs have, and :func:`fuse` returns None for any other (the system
+then uses its components): rigid joints; any COMB; the seat and the seat plan on or off; no
+assistive device; muscles ``none`` or ``hill`` with the rigid tendon and the anticipating rule
+(the default ``lookahead``). The muscles' own kernels are the components' methods, fallbacks
+included. The components stay the definition: the Jacobian, the outputs and every other
+structure use them, and ``tests/test_fused.py`` holds this rhs and its signals to theirs.
+``solver.fused_rhs = false`` turns it off.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from .components import BodyComponent, ComSource
+from .control.pid import JointPID, JointPIDRate
+from .kernels import chain
+from .models import ModelA, ModelV
+
+_EVALUATION = ("comb", "model_v", "model_a.pid", "model_a")
+_EVALUATION_MUSCLES = ("comb", "model_v", "model_a.pid", "muscles.joint_torque", "model_a",
+                       "model_a.pid.rate", "muscles")
+_LAYOUT = {"model_v": (0, 6), "model_a": (6, 12), "model_a.pid": (12, 15)}
+_EMPTY = np.empty(0)
+_ZERO_J = np.zeros((3, 3))
+_ZERO_P = np.zeros(3)
+_NO_PLAN = (0.0, 0.0, 0.0, 0.0, 0.0)
+
+
+def _covered(system) -> bool:
+    names = tuple(c.name for c in system.components)
+    if names not in (_EVALUATION, _EVALUATION_MUSCLES):
+        return False
+    if type(system["comb"]) is not ComSource or type(system["model_a.pid"]) is not JointPID:
+        return False
+    for name, kind in (("model_v", ModelV), ("model_a", ModelA)):
+        comp = system[name]
+        if type(comp) is not BodyComponent or type(comp.model) is not kind:
+            return False
+    if names == _EVALUATION_MUSCLES:
+        from .muscles.anticipation import AnticipatingHillMuscles, MuscleTorque
+        muscles = system["muscles"]
+        if (type(muscles) is not AnticipatingHillMuscles or type(system["muscles.joint_torque"]) is not MuscleTorque
+                or type(system["model_a.pid.rate"]) is not JointPIDRate):
+            return False
+        if system.layout.slices["muscles"] != slice(15, 15 + muscles.n):
+            return False
+    return all(system.layout.slices[name] == slice(*span) for name, span in _LAYOUT.items())
+
+
+def fuse(system) -> "FusedRhs | None":
+    """The fused rhs of ``system``, or None when its structure is not one this module covers."""
+    return FusedRhs(system) if _covered(system) else None
+
+
+def _cushion_vector(cushion) -> np.ndarray:
+    return np.array([*cushion._lower, *cushion._upper, *cushion._max_deformation,
+                     cushion.stiffness, cushion.damping, cushion._r0, cushion._f0, cushion._df0])
+
+
+class FusedRhs:
+    """``rhs(t, x)`` of a covered system, and the signals of its last call (for the Jacobian)."""
+
+    def __init__(self, system):
+        mv, ma = system["model_v"].model, system["model_a"].model
+        bv, ba = mv.body, ma.body
+        pid = system["model_a.pid"]
+        self._trajectory = system["comb"].trajectory
+        self._v = (bv.model, bv.data, bv.data.com[0])
+        self._a = (ba.model, ba.data)
+        self._v_param = np.array([bv._moving_share, *bv._foot_term, mv.pd.stiffness, mv.pd.damping,
+                                  *mv._learned_damping])
+        self._v_cushion, self._a_cushion = _cushion_vector(mv.cushion), _cushion_vector(ma.cushion)
+        self._gains = np.array([*pid._kp, *pid._kd, *pid._ki])
+        self._damping = np.array(ma._damping)
+        plan = self._plan = mv.seat_plan
+        self._t_plan = plan.t_end if plan is not None else -np.inf
+        self._hip_v = (bv._hip.model, bv._hip.data, bv._hip.data.com[0])
+        seat = ma.seat
+        self._hip_a = (ba._hip.model, ba._hip.data, ba._hip.data.com[0]) if seat is not None else None
+        self._seat = (1.0, seat.height, seat.stiffness, seat.damping) if seat is not None else (0.0,) * 4
+        self.muscles = system["muscles"] if system.has("muscles") else None
+        self._n_act = self.muscles.n if self.muscles is not None else 0
+        self.rhs = self._rhs if self.muscles is None else self._rhs_muscles
+        self._last = None
+
+    def _model_v(self, t, x):
+        """(COMB, model-V's acceleration)."""
+        m, d, com = self._v
+        q = x[0:3]
+        comb = self._trajectory(t)
+        J = pin.jacobianCenterOfMass(m, d, q)
+        if t < self._t_plan:
+            hm, hd, hip = self._hip_v
+            hip_J = pin.jacobianCenterOfMass(hm, hd, q)
+            plan = self._plan
+            y_p, v_p, gain = plan.target(t)
+            terms = (y_p, v_p, gain, plan.stiffness, plan.damping)
+        else:
+            hip_J, hip, terms = _ZERO_J, _ZERO_P, _NO_PLAN
+        tau = chain.model_v_torque(x, J, com, comb, hip_J, hip, terms, self._v_param, self._v_cushion)
+        return comb, pin.aba(m, d, q, x[3:6], tau)
+
+    def _model_a(self, x, drive):
+        """Model-A's acceleration under the drive torque ``drive``."""
+        q = x[6:9]
+        if self._hip_a is not None:
+            hm, hd, hip = self._hip_a
+            hip_J = pin.jacobianCenterOfMass(hm, hd, q)
+        else:
+            hip_J, hip = _ZERO_J, _ZERO_P
+        tau = chain.model_a_torque(x, drive, self._damping, self._a_cushion, hip_J, hip, self._seat)
+        m, d = self._a
+        return pin.aba(m, d, q, x[9:12], tau)
+
+    def _rhs(self, t, x):
+        comb, acc_v = self._model_v(t, x)
+        demand = chain.pid_torque(x, 12, self._gains)
+        acc_a = self._model_a(x, demand)
+        self._last = (comb, acc_v, demand, acc_a)
+        return chain.pack(x, acc_v, acc_a, _EMPTY)
+
+    def _rhs_muscles(self, t, x):
+        comb, acc_v = self._model_v(t, x)
+        demand = chain.pid_torque(x, 12, self._gains)
+        mus = self.muscles
+        a = x[15:15 + self._n_act]
+        torque, G, b, _ = mus.joint_torque_at(x[6:9], x[9:12], a, demand)
+        acc_a = self._model_a(x, torque)
+        rate = chain.pid_rate(x, acc_v, acc_a, self._gains)
+        self._last = (comb, acc_v, demand, acc_a, torque, G, b, rate)
+        return chain.pack(x, acc_v, acc_a, mus.activation_rate_at(G, b, rate, a))
+
+    def signals(self, state_signals: dict) -> dict:
+        """The signals of the last call (added to ``state_signals``, the state's copies): those
+        :meth:`System.signals <sts_pin.system.System.signals>` gives at the same point."""
+        comb, acc_v, demand, acc_a, *muscle = self._last
+        sig = dict(state_signals)
+        sig["comb.position"] = np.array(comb[:2])
+        sig["comb.velocity"] = np.array(comb[2:])
+        sig["model_a.pid.torque"] = demand
+        if muscle:
+            torque, G, b, rate = muscle
+            sig.update({"model_v.acceleration": acc_v, "model_a.acceleration": acc_a,
+                        "muscles.torque": torque, "muscles.gain": G, "muscles.bias": b,
+                        "model_a.pid.torque_rate": rate})
+        return sig
