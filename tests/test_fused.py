@@ -1,0 +1,160 @@
+"""The fused rhs (sts_pin/fused.py, sts_pin/kernels/chain.py) against the components it restates.
+
+The components are the definition: at states from real runs, and at the same states pushed
+past the joint limits, into the seat and out of it, the fused rhs and its signals must equal the
+component rhs and ``System.signals`` (to rounding); structures it does not cover must fall back.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from sts_pin.kernels import chain
+from sts_pin.motion import stand_to_sit
+from sts_pin.params import ParameterError, SimulationConfig, SolverParameters
+from sts_pin.paramtree import set_path
+from sts_pin.simulate import build, solve
+
+COVERED = {
+    "default": {},
+    "hill": {"muscles": "hill"},
+    # without reserves the muscles fall short of the ankle's demand from 0.77 s, and the run fails
+    "hill without reserves": {"muscles": "hill", "model_a.muscles.reserve_actuators": False,
+                              "solver.t_end": 0.7},
+    "no seat plan": {"model_v.seat_plan.enabled": False},
+    "no seat": {"model_a.seat.enabled": False},
+    "stand-to-sit": "stand-to-sit",
+    "knots": {"trajectory.shape": "knots"},
+}
+
+
+def _config(sets) -> SimulationConfig:
+    if sets == "stand-to-sit":
+        return stand_to_sit(SimulationConfig())
+    config = SimulationConfig()
+    for path, value in sets.items():
+        config = set_path(config, path, value)
+    return config
+
+
+def _states(system, x0, config, rng):
+    """States along a solved run, and copies pushed past the limits and into/out of the seat."""
+    sol, _ = solve(system, x0, config)
+    picks = np.linspace(0, sol.t.size - 1, 25).astype(int)
+    states = [(float(sol.t[i]), sol.y[:, i].copy()) for i in picks]
+    pushed = []
+    for t, x in states[::3]:
+        for scale in (0.05, 0.3):  # rad: inside the cushions' tangent range, and past it
+            y = x.copy()
+            y[:12] += rng.normal(scale=scale, size=12)
+            pushed.append((t, y))
+    return states + pushed
+
+
+@pytest.mark.parametrize("case", list(COVERED))
+def test_fused_rhs_and_signals_equal_the_components(case):
+    config = _config(COVERED[case])
+    system, init = build(config)
+    fused = system.fused
+    assert fused is not None, f"{case} should be covered"
+    rng = np.random.default_rng(7)
+    outside = 0
+    for t, x in _states(system, init.x, config, rng):
+        system.fused = fused
+        got = system.rhs(t, x)
+        got_signals = fused.signals(system._state_values(x))
+        system.fused = None
+        want = system.rhs(t, x)
+        want_signals = system.signals(t, x)
+        np.testing.assert_allclose(got, want, rtol=1e-9, atol=1e-9, err_msg=f"{case} at t = {t}")
+        assert set(got_signals) == set(want_signals)
+        for name, value in want_signals.items():
+            np.testing.assert_allclose(got_signals[name], value, rtol=1e-9, atol=1e-9,
+                                       err_msg=f"{case}: {name} at t = {t}")
+        outside += system.model_a.cushion.fraction(x[6:9]).max() > 0
+    system.fused = fused
+    assert outside >= 3, "the pushed states should load the cushions"
+
+
+def test_the_jacobian_of_a_fused_run_is_the_components_one():
+    system, init = build(_config({"muscles": "hill"}))
+    x = init.x.copy()
+    x[6:9] += 0.02
+    t = 0.4
+    system.rhs(t, x)                   # the Jacobian takes the fused call's signals
+    fused_jac = system.jacobian(t, x)
+    fused = system.fused
+    system.fused = None
+    system.rhs(t, x)
+    np.testing.assert_allclose(fused_jac, system.jacobian(t, x), rtol=1e-10, atol=1e-8)
+    system.fused = fused
+
+
+def test_a_fused_run_gives_the_component_run():
+    config = _config({"solver.t_end": 1.5})
+    system, init = build(config)
+    sol_fused, _ = solve(system, init.x, config)
+    system.fused = None
+    sol, _ = solve(system, init.x, config)
+    # the two rhs differ by rounding (1e-13), which moves the step sequence, not the motion
+    assert np.max(np.abs(sol_fused.y[:12] - sol.y[:12])) < 1e-5
+
+
+@pytest.mark.parametrize("sets", [
+    {"joints": "compliant"},
+    {"muscles": "alternate-hill"},
+    {"muscles": "hill", "model_a.muscles.lookahead": 0.0},
+    {"assist.kind": "spring"},
+])
+def test_uncovered_structures_use_the_components(sets):
+    system, _ = build(_config(sets))
+    assert system.fused is None
+
+
+def test_fused_rhs_can_be_turned_off():
+    system, _ = build(_config({"solver.fused_rhs": False}))
+    assert system.fused is None
+    with pytest.raises(ParameterError, match="fused_rhs must be true or false"):
+        SolverParameters(fused_rhs="yes")
+
+
+# ---- the kernels at hand-computed points ----------------------------------------------------
+
+def _cushion_params(lo=-1.0, hi=1.0, dmax=0.2, c2=5.0, r2=20.0, r0=0.95):
+    f0, df0 = r0 * r0 / (1 - r0 * r0), 2 * r0 / (1 - r0 * r0) ** 2
+    return np.array([lo] * 3 + [hi] * 3 + [dmax] * 3 + [c2, r2, r0, f0, df0])
+
+
+def test_cushion_kernel_at_hand_computed_points():
+    c = _cushion_params()
+    assert chain.cushion(0.3, 5.0, 0, c) == 0.0                      # inside the limits
+    assert chain.cushion(1.0, 5.0, 0, c) == 0.0                      # at the limit
+    # half the maximum deformation past the upper limit: r = 0.5, f = 1/3 (eq 19)
+    assert chain.cushion(1.1, 1.0, 0, c) == pytest.approx(-5 / 3 - 20 / 3)   # moving in: C2 and R2
+    assert chain.cushion(1.1, -1.0, 0, c) == pytest.approx(-5 / 3)           # recovering: C2 only
+    assert chain.cushion(-1.1, -1.0, 0, c) == pytest.approx(5 / 3 + 20 / 3)  # the lower limit
+    # past tangent_from the tangent continues f: r = 1.2 -> f0 + f'(r0) (1.2 - 0.95)
+    f = c[12] + c[13] * 0.25
+    assert chain.cushion(1.24, 0.0, 0, c) == pytest.approx(-5 * f)
+    assert math.isnan(chain.cushion(float("nan"), 0.0, 0, c))
+
+
+def test_model_a_kernel_seat_at_hand_computed_points():
+    c = _cushion_params()
+    x = np.zeros(15)
+    x[9:12] = [0.0, 0.0, 1.0]                      # ω_A: the hip's height rate is J[1, 2] = 0.5
+    J = np.zeros((3, 3))
+    J[1] = [0.1, 0.2, 0.5]
+    drive, damping = np.array([1.0, 2.0, 3.0]), np.array([0.0, 0.0, 2.0])
+    seat = (1.0, 0.5, 1e4, 100.0)                  # on, height 0.5 m, 1e4 N/m, 100 N s/m
+    free = chain.model_a_torque(x, drive, damping, c, J, np.array([0.0, 0.6, 0.0]), seat)
+    np.testing.assert_allclose(free, [1.0, 2.0, 1.0])             # above the seat: no force
+    # 1 cm into the seat, rising at 0.5 m/s: F = 1e4 * 0.01 - 100 * 0.5 = 50 N
+    pressed = chain.model_a_torque(x, drive, damping, c, J, np.array([0.0, 0.49, 0.0]), seat)
+    np.testing.assert_allclose(pressed, [1.0 + 5.0, 2.0 + 10.0, 1.0 + 25.0])
+    # leaving faster than the seat recovers: F would be negative, so none
+    x[11] = 3.0
+    lifted = chain.model_a_torque(x, drive, damping, c, J, np.array([0.0, 0.49, 0.0]), seat)
+    np.testing.assert_allclose(lifted, [1.0, 2.0, 3.0 - 6.0])
