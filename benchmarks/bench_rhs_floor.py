@@ -1,19 +1,19 @@
-"""How far pure Python can take the default rhs: ``python benchmarks/bench_rhs_floor.py [--out FILE]``.
+"""Why the default rhs is fused and compiled: ``python benchmarks/bench_rhs_floor.py [--out FILE]``.
 
 Issue 11 asks for the rhs within 3× the cost of its own Pinocchio calls. This measures, in one
 process and at the same 40 states of a default run (rigid, seat and seat plan on):
 
-- ``System.rhs``, the package's component-by-component rhs;
-- a fused rhs written here by hand for this one configuration: every component's arithmetic
-  inlined in Python floats, no signal dictionary, no per-component slicing;
-- the same unrolled by hand: one scalar variable per joint, the cushions evaluated only outside
-  their limits. Both are checked equal to ``System.rhs`` to 1e-12 before they are timed; they
-  are this rhs's pure-Python floor, not code the package uses;
+- ``System.rhs`` as the package runs it: fused, its arithmetic compiled (:mod:`sts_pin.fused`);
+- ``System.rhs`` component by component (``solver.fused_rhs = false``), the definition;
+- two pure-Python alternatives written here for this one configuration: every component's
+  arithmetic inlined in Python floats (no signal dictionary, no per-component slicing), and the
+  same unrolled by hand (one scalar variable per joint, the cushions evaluated only outside their
+  limits). They are the evidence that compiled code is needed: even unrolled, Python stays near
+  3× its Pinocchio calls;
 - the Pinocchio calls each makes (recorded, then replayed alone, as bench_throughput.py does).
 
-The component system costs about twice the fused rhs; only the hand-unrolled one comes near 3×
-its Pinocchio calls (the calls cannot be made from numba, so that is as far as Python goes).
-Prints the machine and versions and writes the figures as JSON to ``--out`` (default
+All four are checked equal to the component rhs (1e-12 relative) before they are timed. Prints the
+machine and versions and writes the figures as JSON to ``--out`` (default
 ``benchmarks/results/bench_rhs_floor-<UTC time>.json``, git-ignored).
 """
 from __future__ import annotations
@@ -31,6 +31,7 @@ from bench_solve import machine, machine_text, write_report  # noqa: E402
 from bench_throughput import rhs_against_pinocchio  # noqa: E402
 
 import sts_pin  # noqa: E402
+from sts_pin.paramtree import set_path  # noqa: E402
 from sts_pin.simulate import build, solve  # noqa: E402
 
 
@@ -152,25 +153,29 @@ def main() -> None:
     config = sts_pin.SimulationConfig()
     system, init = build(config)
     if [c.name for c in system.components] != ["comb", "model_v", "model_a.pid", "model_a"]:
-        raise SystemExit("the fused rhs is written for the default rigid system only")
+        raise SystemExit("the Python variants are written for the default rigid system only")
+    if system.fused is None:
+        raise SystemExit("the default system should have a fused rhs")
     sol, _ = solve(system, init.x, config)
     idx = np.linspace(0, sol.y.shape[1] - 1, 40).astype(int)
     states = [(float(sol.t[i]), sol.y[:, i].copy()) for i in idx]
-    variants = {"fused": fused_rhs(system), "unrolled": unrolled_rhs(system)}
-    worst = {name: max(float(np.max(np.abs(fn(t, x) - system.rhs(t, x)) / (1 + np.abs(system.rhs(t, x)))))
+    components = build(set_path(config, "solver.fused_rhs", False))[0]
+    variants = {"fused and compiled": system.rhs, "python floats": fused_rhs(components),
+                "python unrolled": unrolled_rhs(components)}
+    worst = {name: max(float(np.max(np.abs(fn(t, x) - components.rhs(t, x)) / (1 + np.abs(components.rhs(t, x)))))
                        for t, x in states) for name, fn in variants.items()}
     for name, w in worst.items():
         if w > 1e-12:
-            raise SystemExit(f"the {name} rhs differs from System.rhs by {w:.2e}")
+            raise SystemExit(f"the {name} rhs differs from the component rhs by {w:.2e}")
     report = {"machine": machine(), "max_relative_difference": worst,
-              "system": rhs_against_pinocchio(system, states),
+              "components": rhs_against_pinocchio(components, states),
               **{name: rhs_against_pinocchio(_Rhs(fn), states) for name, fn in variants.items()}}
     print(machine_text(report["machine"]))
-    print(f"the fused and unrolled rhs equal System.rhs to {max(worst.values()):.1e} (relative) "
+    print(f"every variant equals the component rhs to {max(worst.values()):.1e} (relative) "
           f"at {len(states)} states")
-    for name in ("system", "fused", "unrolled"):
+    for name in ("components", *variants):
         r = report[name]
-        print(f"{name:8s} rhs {r['rhs_us']:6.1f} us, its {r['pinocchio_calls_per_rhs']:.0f} Pinocchio calls "
+        print(f"{name:18s} rhs {r['rhs_us']:6.1f} us, its {r['pinocchio_calls_per_rhs']:.0f} Pinocchio calls "
               f"{r['pinocchio_us']:5.1f} us: ratio {r['ratio']:.2f}")
     write_report(report, "bench_rhs_floor", args.out)
 

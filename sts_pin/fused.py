@@ -93,6 +93,8 @@ class FusedRhs:
         self._n_act = self.muscles.n if self.muscles is not None else 0
         self.rhs = self._rhs if self.muscles is None else self._rhs_muscles
         self._last = None
+        # the kernels write into these (read by signals() only at the last call's point)
+        self._tau_v, self._demand, self._tau_a = np.empty(3), np.empty(3), np.empty(3)
 
     def _model_v(self, t, x):
         """(COMB, model-V's acceleration)."""
@@ -108,7 +110,8 @@ class FusedRhs:
             terms = (y_p, v_p, gain, plan.stiffness, plan.damping)
         else:
             hip_J, hip, terms = _ZERO_J, _ZERO_P, _NO_PLAN
-        tau = chain.model_v_torque(x, J, com, comb, hip_J, hip, terms, self._v_param, self._v_cushion)
+        tau = self._tau_v
+        chain.model_v_torque(x, J, com, comb, hip_J, hip, terms, self._v_param, self._v_cushion, tau)
         return comb, pin.aba(m, d, q, x[3:6], tau)
 
     def _model_a(self, x, drive):
@@ -119,20 +122,23 @@ class FusedRhs:
             hip_J = pin.jacobianCenterOfMass(hm, hd, q)
         else:
             hip_J, hip = _ZERO_J, _ZERO_P
-        tau = chain.model_a_torque(x, drive, self._damping, self._a_cushion, hip_J, hip, self._seat)
+        tau = self._tau_a
+        chain.model_a_torque(x, drive, self._damping, self._a_cushion, hip_J, hip, self._seat, tau)
         m, d = self._a
         return pin.aba(m, d, q, x[9:12], tau)
 
     def _rhs(self, t, x):
         comb, acc_v = self._model_v(t, x)
-        demand = chain.pid_torque(x, 12, self._gains)
+        demand = self._demand
+        chain.pid_torque(x, self._gains, demand)
         acc_a = self._model_a(x, demand)
         self._last = (comb, acc_v, demand, acc_a)
         return chain.pack(x, acc_v, acc_a, _EMPTY)
 
     def _rhs_muscles(self, t, x):
         comb, acc_v = self._model_v(t, x)
-        demand = chain.pid_torque(x, 12, self._gains)
+        demand = self._demand
+        chain.pid_torque(x, self._gains, demand)
         mus = self.muscles
         a = x[15:15 + self._n_act]
         torque, G, b, _ = mus.joint_torque_at(x[6:9], x[9:12], a, demand)
@@ -148,7 +154,7 @@ class FusedRhs:
         sig = dict(state_signals)
         sig["comb.position"] = np.array(comb[:2])
         sig["comb.velocity"] = np.array(comb[2:])
-        sig["model_a.pid.torque"] = demand
+        sig["model_a.pid.torque"] = demand.copy()
         if muscle:
             torque, G, b, rate = muscle
             sig.update({"model_v.acceleration": acc_v, "model_a.acceleration": acc_a,

@@ -149,12 +149,15 @@ def test_model_a_kernel_seat_at_hand_computed_points():
     J[1] = [0.1, 0.2, 0.5]
     drive, damping = np.array([1.0, 2.0, 3.0]), np.array([0.0, 0.0, 2.0])
     seat = (1.0, 0.5, 1e4, 100.0)                  # on, height 0.5 m, 1e4 N/m, 100 N s/m
-    free = chain.model_a_torque(x, drive, damping, c, J, np.array([0.0, 0.6, 0.0]), seat)
+    free = np.empty(3)
+    chain.model_a_torque(x, drive, damping, c, J, np.array([0.0, 0.6, 0.0]), seat, free)
     np.testing.assert_allclose(free, [1.0, 2.0, 1.0])             # above the seat: no force
     # 1 cm into the seat, rising at 0.5 m/s: F = 1e4 * 0.01 - 100 * 0.5 = 50 N
-    pressed = chain.model_a_torque(x, drive, damping, c, J, np.array([0.0, 0.49, 0.0]), seat)
+    pressed = np.empty(3)
+    chain.model_a_torque(x, drive, damping, c, J, np.array([0.0, 0.49, 0.0]), seat, pressed)
     np.testing.assert_allclose(pressed, [1.0 + 5.0, 2.0 + 10.0, 1.0 + 25.0])
     # leaving faster than the seat recovers: F would be negative, so none
     x[11] = 3.0
-    lifted = chain.model_a_torque(x, drive, damping, c, J, np.array([0.0, 0.49, 0.0]), seat)
+    lifted = np.empty(3)
+    chain.model_a_torque(x, drive, damping, c, J, np.array([0.0, 0.49, 0.0]), seat, lifted)
     np.testing.assert_allclose(lifted, [1.0, 2.0, 3.0 - 6.0])

@@ -48,8 +48,8 @@ def cushion(theta, omega, j, c):
 
 
 @njit(cache=True)
-def model_v_torque(x, J, com, comb, hip_J, hip, plan, p, c):
-    """Model-V's joint torques, N m. ``x`` holds model-V's (θ, ω) at 0; ``J``, ``com``: the
+def model_v_torque(x, J, com, comb, hip_J, hip, plan, p, c, tau):
+    """Model-V's joint torques into ``tau``, N m. ``x`` holds model-V's (θ, ω) at 0; ``J``, ``com``: the
     four-link COM Jacobian and position (Pinocchio's, before the moving share); ``comb``: COMB
     (x, y, ẋ, ẏ); ``hip_J``, ``hip``: the hip joint centre's Jacobian and position; ``plan``:
     the seat plan's (y_p, ẏ_p, gain, stiffness, damping), gain 0 when it is off."""
@@ -62,7 +62,6 @@ def model_v_torque(x, J, com, comb, hip_J, hip, plan, p, c):
     kp, kd = p[3], p[4]
     fx = kp * (comb[0] - (share * com[0] + p[1])) + kd * (comb[2] - vx)
     fy = kp * (comb[1] - (share * com[1] + p[2])) + kd * (comb[3] - vy)
-    tau = np.empty(3)
     tau[0] = (j00 * fx + j10 * fy) - p[5] * w0 + cushion(x[0], w0, 0, c)
     tau[1] = (j01 * fx + j11 * fy) - p[6] * w1 + cushion(x[1], w1, 1, c)
     tau[2] = (j02 * fx + j12 * fy) - p[7] * w2 + cushion(x[2], w2, 2, c)
@@ -72,25 +71,21 @@ def model_v_torque(x, J, com, comb, hip_J, hip, plan, p, c):
         f = gain * (plan[3] * (plan[0] - hip[1]) + plan[4] * (plan[1] - vh))
         for i in range(3):
             tau[i] += hip_J[1, i] * f
-    return tau
 
 
 @njit(cache=True)
-def pid_torque(x, z0, g):
-    """τ_CR = K_P (θ_V − θ_A) + K_D (ω_V − ω_A) + K_I z, N m; ``x`` holds model-V's (θ, ω)
-    at 0, model-A's at 6 and the integrals at ``z0``."""
-    tau = np.empty(3)
+def pid_torque(x, g, tau):
+    """τ_CR = K_P (θ_V − θ_A) + K_D (ω_V − ω_A) + K_I z into ``tau``, N m; ``x`` holds
+    model-V's (θ, ω) at 0, model-A's at 6 and the integrals z at 12."""
     for i in range(3):
-        tau[i] = g[i] * (x[i] - x[6 + i]) + g[3 + i] * (x[3 + i] - x[9 + i]) + g[6 + i] * x[z0 + i]
-    return tau
+        tau[i] = g[i] * (x[i] - x[6 + i]) + g[3 + i] * (x[3 + i] - x[9 + i]) + g[6 + i] * x[12 + i]
 
 
 @njit(cache=True)
-def model_a_torque(x, drive, damping, c, hip_J, hip, seat):
-    """Model-A's joint torques, N m: ``drive`` − R_phys ω_A + cushion, plus J_hip,yᵀ F of the
-    seat (``hip_J``, ``hip``: the hip joint centre's Jacobian and position); model-A's (θ, ω)
-    at 6 of ``x``."""
-    tau = np.empty(3)
+def model_a_torque(x, drive, damping, c, hip_J, hip, seat, tau):
+    """Model-A's joint torques into ``tau``, N m: ``drive`` − R_phys ω_A + cushion, plus
+    J_hip,yᵀ F of the seat (``hip_J``, ``hip``: the hip joint centre's Jacobian and position);
+    model-A's (θ, ω) at 6 of ``x``."""
     for i in range(3):
         w = x[9 + i]
         tau[i] = drive[i] - damping[i] * w + cushion(x[6 + i], w, i, c)
@@ -102,7 +97,6 @@ def model_a_torque(x, drive, damping, c, hip_J, hip, seat):
             if f > 0.0:
                 for i in range(3):
                     tau[i] += hip_J[1, i] * f
-    return tau
 
 
 @njit(cache=True)
