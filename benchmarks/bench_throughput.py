@@ -8,6 +8,9 @@
   (outputs on the grid, peaks and events on the dense output).
 - throughput: cases per second of a sweep of N default 4 s runs with 1 and 2 local workers
   (``--no-sweep``: skipped).
+- ``--against PATH=VALUE`` (repeatable): the same for the default run with those parameters,
+  in the same process, and the ratios (e.g. ``--against solver.fused_rhs=false``: the component
+  rhs).
 
 Prints the machine and versions with the figures and writes them as JSON to ``--out`` (default
 ``benchmarks/results/bench_throughput-<UTC time>.json``, git-ignored).
@@ -28,6 +31,7 @@ from bench_solve import machine, write_report  # noqa: E402
 
 import sts_pin  # noqa: E402
 from sts_pin import body as body_module  # noqa: E402
+from sts_pin.paramtree import set_path  # noqa: E402
 from sts_pin.results import label  # noqa: E402
 from sts_pin.simulate import build, solve  # noqa: E402
 from sts_pin.sweep import Sweep, run_sweep  # noqa: E402
@@ -74,8 +78,7 @@ def rhs_against_pinocchio(system, states, repeats: int = 200) -> dict:
             "pinocchio_calls_per_rhs": statistics.median(len(c) for c in calls_per_state)}
 
 
-def one_run(repeats: int) -> dict:
-    config = sts_pin.SimulationConfig()
+def one_run(repeats: int, config) -> dict:
     times = {"build": [], "solve": [], "label": []}
     for _ in range(repeats):
         t0 = time.perf_counter()
@@ -95,9 +98,9 @@ def one_run(repeats: int) -> dict:
     return out
 
 
-def throughput(cases: int) -> dict:
+def throughput(cases: int, config) -> dict:
     # distinct cases (distinct keys), all the default motion to within 1e-9 of a gain
-    sweep = Sweep(sts_pin.SimulationConfig(),
+    sweep = Sweep(config,
                   [{"model_v.com_stiffness": 1e6 * (1 + 1e-9 * i)} for i in range(cases)],
                   ["model_v.com_stiffness"])
     out = {}
@@ -111,30 +114,56 @@ def throughput(cases: int) -> dict:
     return out
 
 
+def _report(args, config) -> dict:
+    return {"one_run": one_run(args.repeats, config),
+            "throughput": None if args.no_sweep else throughput(args.cases, config)}
+
+
+def _print(label: str, part: dict, args) -> None:
+    r, th = part["one_run"], part["throughput"]
+    print(f"{label}: one default run (median of {args.repeats}): build {r['build']:.3f} s, solve "
+          f"{r['solve']:.3f} s ({r['nfev']} rhs calls, {r['njev']} Jacobians), label {r['label']:.3f} s; "
+          f"(build + label) / solve = {r['build_plus_label_over_solve']:.2f}")
+    print(f"{label}: rhs {r['rhs']['rhs_us']:.1f} us per call, its {r['rhs']['pinocchio_calls_per_rhs']:.0f} "
+          f"Pinocchio calls {r['rhs']['pinocchio_us']:.1f} us: ratio {r['rhs']['ratio']:.2f}")
+    for w in (1, 2) if th else ():
+        t = th[f"{w}_workers"]
+        print(f"{label}: sweep of {args.cases} default runs, {w} worker(s): {t['wall_s']:.1f} s, "
+              f"{t['cases_per_s']:.2f} cases/s")
+    if th:
+        print(f"{label}: scaling 1 -> 2 workers: {th['scaling']:.2f}x")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cases", type=int, default=16)
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--no-sweep", action="store_true", help="skip the sweep (throughput)")
+    parser.add_argument("--against", metavar="PATH=VALUE", action="append", default=[],
+                        help="also measure the default run with these parameters, in the same process "
+                             "(e.g. solver.fused_rhs=false)")
     parser.add_argument("--out", type=Path, default=None)
     args = parser.parse_args()
-    report = {"machine": machine(), "one_run": one_run(args.repeats),
-              "throughput": None if args.no_sweep else throughput(args.cases)}
-    r, th = report["one_run"], report["throughput"]
+    base = sts_pin.SimulationConfig()
+    report = {"machine": machine(), **_report(args, base)}
     m = report["machine"]
     print(f"{m['cpu']}, {m['cores']} cores; python {m['python']}, numpy {m['numpy']}, "
           f"scipy {m['scipy']}, pinocchio {m['pinocchio']}")
-    print(f"one default run (median of {args.repeats}): build {r['build']:.3f} s, solve {r['solve']:.3f} s "
-          f"({r['nfev']} rhs calls, {r['njev']} Jacobians), label {r['label']:.3f} s; "
-          f"(build + label) / solve = {r['build_plus_label_over_solve']:.2f}")
-    print(f"rhs {r['rhs']['rhs_us']:.1f} us per call, its {r['rhs']['pinocchio_calls_per_rhs']:.0f} "
-          f"Pinocchio calls {r['rhs']['pinocchio_us']:.1f} us: ratio {r['rhs']['ratio']:.2f}")
-    for w in (1, 2) if th else ():
-        t = th[f"{w}_workers"]
-        print(f"sweep of {args.cases} default runs, {w} worker(s): {t['wall_s']:.1f} s, "
-              f"{t['cases_per_s']:.2f} cases/s")
-    if th:
-        print(f"scaling 1 -> 2 workers: {th['scaling']:.2f}x")
+    _print("default", report, args)
+    if args.against:
+        other = base
+        for item in args.against:
+            path, _, value = item.partition("=")
+            other = set_path(other, path, value)
+        report["against"] = {"parameters": args.against, **_report(args, other)}
+        _print(" ".join(args.against), report["against"], args)
+        a, b = report["one_run"], report["against"]["one_run"]
+        whole = (a["build"] + a["solve"] + a["label"]) / (b["build"] + b["solve"] + b["label"])
+        print(f"default against {' '.join(args.against)}: solve {a['solve'] / b['solve']:.2f}x, "
+              f"whole run {whole:.2f}x the time")
+        if report["throughput"]:
+            for w in (1, 2):
+                print(f"  cases/s on {w} worker(s): {report['throughput'][f'{w}_workers']['cases_per_s'] / report['against']['throughput'][f'{w}_workers']['cases_per_s']:.2f}x")
     write_report(report, "bench_throughput", args.out)
 
 
