@@ -3,11 +3,12 @@ computes component by component, fused, its arithmetic compiled (:mod:`sts_pin.k
 
 Why (issue 11: the rhs within 3× the cost of its own Pinocchio calls; measured in
 ``benchmarks/bench_rhs_floor.py``): Pinocchio's two ABAs and two or three COM Jacobians cost
-6-8 µs per call, the component rhs around it 45-60 µs. Written out in Python floats with no
-components it is still 3.8× its Pinocchio calls, unrolled by hand 3.0-3.5×: the rest is Python
-arithmetic between the calls, which numba cannot make. Here each stretch of arithmetic between
-two Pinocchio calls is one compiled kernel, so a call is Pinocchio's work plus a handful of
-dispatches (about 2× in the benchmark).
+4-6 µs per call, the component rhs around them 8.4× that. Written out in Python floats with no
+components it is still 4-6×, unrolled by hand 2.9-3.1×: the rest is Python arithmetic between
+the calls, and numba cannot call Pinocchio. Here each stretch of arithmetic between two
+Pinocchio calls is one compiled kernel, so a call is Pinocchio's work plus a handful of
+dispatches: 2.6× in the benchmark. The price is numba's import and the kernels' loading, about
+0.45 s per process.
 
 It covers the structures most runs have, and :func:`fuse` returns None for any other (the system
 then uses its components): rigid joints; any COMB; the seat and the seat plan on or off; no

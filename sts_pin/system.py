@@ -12,6 +12,10 @@ Nothing flows back from model-A to model-V.
 
 The Jacobian is chained from each component's own partials: for each component in order,
 ∂(its derivative)/∂x = ∂f/∂x_own + Σ ∂f/∂u · du/dx, and its outputs' du/dx likewise.
+
+Where :mod:`sts_pin.fused` covers the structure (``use_fused``), the rhs is its one-pass
+restatement of the components instead; the Jacobian and the signals still come from the
+components.
 """
 from __future__ import annotations
 
