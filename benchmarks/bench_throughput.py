@@ -2,8 +2,9 @@
 ``python benchmarks/bench_throughput.py [--cases N] [--repeats N] [--no-sweep] [--out FILE]``.
 
 - rhs: median µs per ``System.rhs`` call at 40 states of a default run, and the time of the
-  Pinocchio calls that those rhs calls make (recorded, then replayed alone): their ratio is the
-  Python overhead around Pinocchio (target ≤ 3).
+  Pinocchio calls that those rhs calls make (recorded, then replayed alone, in turn with the rhs
+  at each state): the median of the states' ratios is the cost of the rhs against its own
+  Pinocchio calls (target ≤ 3).
 - one run: median of build (system, static start, reachability check), solve and labelling
   (outputs on the grid, peaks and events on the dense output).
 - throughput: cases per second of a sweep of N default 4 s runs with 1 and 2 local workers
@@ -63,18 +64,23 @@ def rhs_against_pinocchio(system, states, repeats: int = 200) -> dict:
             setattr(pin, name, fn)
 
     def timed(fn):
-        best = []
-        for _ in range(5):
-            t0 = time.perf_counter()
-            for _ in range(repeats):
-                fn()
-            best.append((time.perf_counter() - t0) / repeats)
-        return min(best)
+        t0 = time.perf_counter()
+        for _ in range(repeats):
+            fn()
+        return (time.perf_counter() - t0) / repeats
 
-    rhs_s = statistics.median(timed(lambda t=t, x=x: system.rhs(t, x)) for t, x in states)
-    pin_s = statistics.median(timed(lambda calls=calls: [f(*a, **k) for f, a, k in calls])
-                              for calls in calls_per_state)
-    return {"rhs_us": rhs_s * 1e6, "pinocchio_us": pin_s * 1e6, "ratio": rhs_s / pin_s,
+    # per state, the rhs and its replayed calls timed in turn, best of 5 each: a change of the
+    # machine's load falls on both alike, and the ratio is the median of the states' ratios
+    rhs_s, pin_s = [], []
+    for (t, x), calls in zip(states, calls_per_state):
+        r = p = float("inf")
+        for _ in range(5):
+            r = min(r, timed(lambda: system.rhs(t, x)))
+            p = min(p, timed(lambda: [f(*a, **k) for f, a, k in calls]))
+        rhs_s.append(r)
+        pin_s.append(p)
+    return {"rhs_us": statistics.median(rhs_s) * 1e6, "pinocchio_us": statistics.median(pin_s) * 1e6,
+            "ratio": statistics.median(r / p for r, p in zip(rhs_s, pin_s)),
             "pinocchio_calls_per_rhs": statistics.median(len(c) for c in calls_per_state)}
 
 

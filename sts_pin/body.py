@@ -136,6 +136,27 @@ class Body:
     def hip_velocity_dq(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         return self._hip.velocity_dq(q, v)
 
+    # ---- the fused rhs's calls (sts_pin/fused.py): Pinocchio's arrays as they come ----
+    def com_jacobian_raw(self, q: np.ndarray) -> np.ndarray:
+        """Pinocchio's 3×3 COM Jacobian of the moving links at q (a new array); their COM is
+        then in :attr:`com_view`, m (before the moving share and the foot term)."""
+        return pin.jacobianCenterOfMass(self.model, self.data, q)
+
+    def hip_jacobian_raw(self, q: np.ndarray) -> np.ndarray:
+        """The hip joint centre's 3×3 Jacobian at q (a new array); the point is then in
+        :attr:`hip_view`, m."""
+        return pin.jacobianCenterOfMass(self._hip.model, self._hip.data, q)
+
+    @property
+    def com_view(self) -> np.ndarray:
+        """The moving links' COM as of the last COM Jacobian (a view of the Data), m."""
+        return self._com_view
+
+    @property
+    def hip_view(self) -> np.ndarray:
+        """The hip joint centre as of the last hip Jacobian (a view of its Data), m."""
+        return self._hip._com
+
     # ---- dynamics ----
     def aba(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
         return pin.aba(self.model, self.data, q, v, tau)

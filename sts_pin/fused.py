@@ -21,7 +21,6 @@ structure use them, and ``tests/test_fused.py`` holds this rhs and its signals t
 from __future__ import annotations
 
 import numpy as np
-import pinocchio as pin
 
 from .components import BodyComponent, ComSource
 from .control.pid import JointPID, JointPIDRate
@@ -77,8 +76,9 @@ class FusedRhs:
         bv, ba = mv.body, ma.body
         pid = system["model_a.pid"]
         self._trajectory = system["comb"].trajectory
-        self._v = (bv.model, bv.data, bv.data.com[0])
-        self._a = (ba.model, ba.data)
+        # the bodies' Pinocchio calls (body.py is the one module that calls Pinocchio)
+        self._v = (bv.com_jacobian_raw, bv.com_view, bv.aba)
+        self._a = ba.aba
         self._v_param = np.array([bv._moving_share, *bv._foot_term, mv.pd.stiffness, mv.pd.damping,
                                   *mv._learned_damping])
         self._v_cushion, self._a_cushion = _cushion_vector(mv.cushion), _cushion_vector(ma.cushion)
@@ -86,9 +86,9 @@ class FusedRhs:
         self._damping = np.array(ma._damping)
         plan = self._plan = mv.seat_plan
         self._t_plan = plan.t_end if plan is not None else -np.inf
-        self._hip_v = (bv._hip.model, bv._hip.data, bv._hip.data.com[0])
+        self._hip_v = (bv.hip_jacobian_raw, bv.hip_view)
         seat = ma.seat
-        self._hip_a = (ba._hip.model, ba._hip.data, ba._hip.data.com[0]) if seat is not None else None
+        self._hip_a = (ba.hip_jacobian_raw, ba.hip_view) if seat is not None else None
         self._seat = (1.0, seat.height, seat.stiffness, seat.damping) if seat is not None else (0.0,) * 4
         self.muscles = system["muscles"] if system.has("muscles") else None
         self._n_act = self.muscles.n if self.muscles is not None else 0
@@ -99,13 +99,13 @@ class FusedRhs:
 
     def _model_v(self, t, x):
         """(COMB, model-V's acceleration)."""
-        m, d, com = self._v
+        com_jacobian, com, aba = self._v
         q = x[0:3]
         comb = self._trajectory(t)
-        J = pin.jacobianCenterOfMass(m, d, q)
+        J = com_jacobian(q)
         if t < self._t_plan:
-            hm, hd, hip = self._hip_v
-            hip_J = pin.jacobianCenterOfMass(hm, hd, q)
+            hip_jacobian, hip = self._hip_v
+            hip_J = hip_jacobian(q)
             plan = self._plan
             y_p, v_p, gain = plan.target(t)
             terms = (y_p, v_p, gain, plan.stiffness, plan.damping)
@@ -113,20 +113,19 @@ class FusedRhs:
             hip_J, hip, terms = _ZERO_J, _ZERO_P, _NO_PLAN
         tau = self._tau_v
         chain.model_v_torque(x, J, com, comb, hip_J, hip, terms, self._v_param, self._v_cushion, tau)
-        return comb, pin.aba(m, d, q, x[3:6], tau)
+        return comb, aba(q, x[3:6], tau)
 
     def _model_a(self, x, drive):
         """Model-A's acceleration under the drive torque ``drive``."""
         q = x[6:9]
         if self._hip_a is not None:
-            hm, hd, hip = self._hip_a
-            hip_J = pin.jacobianCenterOfMass(hm, hd, q)
+            hip_jacobian, hip = self._hip_a
+            hip_J = hip_jacobian(q)
         else:
             hip_J, hip = _ZERO_J, _ZERO_P
         tau = self._tau_a
         chain.model_a_torque(x, drive, self._damping, self._a_cushion, hip_J, hip, self._seat, tau)
-        m, d = self._a
-        return pin.aba(m, d, q, x[9:12], tau)
+        return self._a(q, x[9:12], tau)
 
     def _rhs(self, t, x):
         comb, acc_v = self._model_v(t, x)
