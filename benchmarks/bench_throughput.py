@@ -10,8 +10,8 @@
 - throughput: cases per second of a sweep of N default 4 s runs with 1 and 2 local workers
   (``--no-sweep``: skipped).
 - ``--against PATH=VALUE`` (repeatable): the same for the default run with those parameters,
-  in the same process, and the ratios (e.g. ``--against solver.fused_rhs=false``: the component
-  rhs).
+  in the same process, its runs and sweeps interleaved with the default's, and the ratios (e.g.
+  ``--against solver.fused_rhs=false``: the component rhs).
 
 Prints the machine and versions with the figures and writes them as JSON to ``--out`` (default
 ``benchmarks/results/bench_throughput-<UTC time>.json``, git-ignored).
@@ -84,45 +84,57 @@ def rhs_against_pinocchio(system, states, repeats: int = 200) -> dict:
             "pinocchio_calls_per_rhs": statistics.median(len(c) for c in calls_per_state)}
 
 
-def one_run(repeats: int, config) -> dict:
-    times = {"build": [], "solve": [], "label": []}
+def one_runs(repeats: int, configs: list) -> list[dict]:
+    """Median build, solve and labelling of each config's run, the configs' runs interleaved
+    (round k runs each once), and each one's rhs against its Pinocchio calls."""
+    times = [{"build": [], "solve": [], "label": []} for _ in configs]
+    last = [None] * len(configs)
     for _ in range(repeats):
-        t0 = time.perf_counter()
-        system, init = build(config)
-        t1 = time.perf_counter()
-        sol, stats = solve(system, init.x, config)
-        t2 = time.perf_counter()
-        label(system, init, sol, stats, config)
-        t3 = time.perf_counter()
-        for key, seconds in zip(times, (t1 - t0, t2 - t1, t3 - t2)):
-            times[key].append(seconds)
-    out = {k: statistics.median(v) for k, v in times.items()}
-    out["build_plus_label_over_solve"] = (out["build"] + out["label"]) / out["solve"]
-    out["nfev"], out["njev"] = stats["nfev"], stats["njev"]
-    idx = np.linspace(0, sol.y.shape[1] - 1, 40).astype(int)
-    out["rhs"] = rhs_against_pinocchio(system, [(float(sol.t[i]), sol.y[:, i].copy()) for i in idx])
-    return out
-
-
-def throughput(cases: int, config) -> dict:
-    # distinct cases (distinct keys), all the default motion to within 1e-9 of a gain
-    sweep = Sweep(config,
-                  [{"model_v.com_stiffness": 1e6 * (1 + 1e-9 * i)} for i in range(cases)],
-                  ["model_v.com_stiffness"])
-    out = {}
-    for workers in (1, 2):
-        with tempfile.TemporaryDirectory() as tmp:
+        for k, config in enumerate(configs):
             t0 = time.perf_counter()
-            run_sweep(sweep, tmp, workers, progress=False)
-            wall = time.perf_counter() - t0
-        out[f"{workers}_workers"] = {"wall_s": wall, "cases_per_s": cases / wall}
-    out["scaling"] = out["2_workers"]["cases_per_s"] / out["1_workers"]["cases_per_s"]
-    return out
+            system, init = build(config)
+            t1 = time.perf_counter()
+            sol, stats = solve(system, init.x, config)
+            t2 = time.perf_counter()
+            label(system, init, sol, stats, config)
+            t3 = time.perf_counter()
+            for key, seconds in zip(times[k], (t1 - t0, t2 - t1, t3 - t2)):
+                times[k][key].append(seconds)
+            last[k] = (system, sol, stats)
+    outs = []
+    for k, (system, sol, stats) in enumerate(last):
+        out = {key: statistics.median(v) for key, v in times[k].items()}
+        out["build_plus_label_over_solve"] = (out["build"] + out["label"]) / out["solve"]
+        out["nfev"], out["njev"] = stats["nfev"], stats["njev"]
+        idx = np.linspace(0, sol.y.shape[1] - 1, 40).astype(int)
+        out["rhs"] = rhs_against_pinocchio(system, [(float(sol.t[i]), sol.y[:, i].copy()) for i in idx])
+        outs.append(out)
+    return outs
 
 
-def _report(args, config) -> dict:
-    return {"one_run": one_run(args.repeats, config),
-            "throughput": None if args.no_sweep else throughput(args.cases, config)}
+def throughputs(cases: int, configs: list) -> list[dict]:
+    """Cases per second of a sweep of ``cases`` default runs per config, with 1 and 2 local
+    workers, the configs' sweeps interleaved."""
+    outs = [{} for _ in configs]
+    for workers in (1, 2):
+        for k, config in enumerate(configs):
+            # distinct cases (distinct keys), all the default motion to within 1e-9 of a gain
+            sweep = Sweep(config, [{"model_v.com_stiffness": 1e6 * (1 + 1e-9 * i)} for i in range(cases)],
+                          ["model_v.com_stiffness"])
+            with tempfile.TemporaryDirectory() as tmp:
+                t0 = time.perf_counter()
+                run_sweep(sweep, tmp, workers, progress=False)
+                wall = time.perf_counter() - t0
+            outs[k][f"{workers}_workers"] = {"wall_s": wall, "cases_per_s": cases / wall}
+    for out in outs:
+        out["scaling"] = out["2_workers"]["cases_per_s"] / out["1_workers"]["cases_per_s"]
+    return outs
+
+
+def _reports(args, configs) -> list[dict]:
+    runs = one_runs(args.repeats, configs)
+    sweeps = [None] * len(configs) if args.no_sweep else throughputs(args.cases, configs)
+    return [{"one_run": r, "throughput": t} for r, t in zip(runs, sweeps)]
 
 
 def _print(label: str, part: dict, args) -> None:
@@ -150,18 +162,21 @@ def main() -> None:
                              "(e.g. solver.fused_rhs=false)")
     parser.add_argument("--out", type=Path, default=None)
     args = parser.parse_args()
-    base = sts_pin.SimulationConfig()
-    report = {"machine": machine(), **_report(args, base)}
+    configs = [sts_pin.SimulationConfig()]
+    if args.against:
+        other = configs[0]
+        for item in args.against:
+            path, _, value = item.partition("=")
+            other = set_path(other, path, value)
+        configs.append(other)
+    parts = _reports(args, configs)
+    report = {"machine": machine(), **parts[0]}
     m = report["machine"]
     print(f"{m['cpu']}, {m['cores']} cores; python {m['python']}, numpy {m['numpy']}, "
           f"scipy {m['scipy']}, pinocchio {m['pinocchio']}")
     _print("default", report, args)
     if args.against:
-        other = base
-        for item in args.against:
-            path, _, value = item.partition("=")
-            other = set_path(other, path, value)
-        report["against"] = {"parameters": args.against, **_report(args, other)}
+        report["against"] = {"parameters": args.against, **parts[1]}
         _print(" ".join(args.against), report["against"], args)
         a, b = report["one_run"], report["against"]["one_run"]
         whole = (a["build"] + a["solve"] + a["label"]) / (b["build"] + b["solve"] + b["label"])
