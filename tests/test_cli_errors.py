@@ -186,8 +186,10 @@ def test_wall_time_budget(tmp_path, capsys):
 
 def test_ctrl_c_exits_130_and_leaves_nothing(tmp_path):
     out = tmp_path / "results"
+    # an explicit method over 600 s with no rhs budget: minutes of solve at any machine's speed
     proc = subprocess.Popen([sys.executable, "-m", "sts_pin.cli", "simulate", "--out", str(out),
-                             "--method", "RK45", "--t-end", "60"], cwd=tmp_path,
+                             "--method", "RK45", "--t-end", "600", "--set", "solver.max_rhs_calls=1000000000"],
+                            cwd=tmp_path,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     time.sleep(8.0)  # past the imports, into the (long) solve
     proc.send_signal(signal.SIGINT)
