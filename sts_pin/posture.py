@@ -107,17 +107,20 @@ def _ik_bounded(body: Body, target: np.ndarray, ankle: float, lower: np.ndarray,
 
 def _least_norm_step(J: np.ndarray, r: np.ndarray) -> np.ndarray:
     """The least-norm least-squares solution of J s = r (J: 2 × k), as ``lstsq`` gives it, from
-    the normal equations (a third of ``lstsq``'s cost on these small systems); ``lstsq`` itself
-    when they are singular."""
-    try:
-        if J.shape[1] >= J.shape[0]:
-            step = J.T @ np.linalg.solve(J @ J.T, r)
-        else:
-            step = np.linalg.solve(J.T @ J, J.T @ r)
-        if np.isfinite(step).all():
-            return step
-    except np.linalg.LinAlgError:
-        pass
+    the normal equations: for k ≥ 2, s = Jᵀ (J Jᵀ)⁻¹ r with the 2 × 2 inverse written out (a
+    tenth of ``lstsq``'s cost, a third of ``np.linalg.solve``'s, on these small systems); for
+    k = 1, s = Jᵀr / JᵀJ. ``lstsq`` itself when the normal equations are near singular (the
+    straight knee)."""
+    if J.shape[1] >= 2:
+        (a, b), (_, d) = (J @ J.T).tolist()
+        det = a * d - b * b
+        if det > 1e-12 * a * d:
+            r0, r1 = r.tolist()
+            return J.T @ np.array([(d * r0 - b * r1) / det, (a * r1 - b * r0) / det])
+    else:
+        jj = float(J[:, 0] @ J[:, 0])
+        if jj > 1e-300:
+            return (J.T @ r) / jj
     return np.linalg.lstsq(J, r, rcond=None)[0]
 
 
