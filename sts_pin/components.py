@@ -10,7 +10,10 @@ before anything is evaluated). It provides
   state x, the input signals u by name);
 - ``partials(t, x, u) -> Partials``: ∂dx/∂x, ∂dx/∂u, ∂y/∂x, ∂y/∂u. Blocks left out are zero;
 - optionally ``output_signals(t, x, u) -> y``: the outputs alone, cheaper than ``evaluate``
-  (the Jacobian needs only the signals).
+  (the Jacobian needs only the signals);
+- optionally ``output_series(t, X, U) -> Y``: the outputs at many times at once (t: n; X: its
+  state, states × n; U and Y: signals, size × n), the same numbers as ``output_signals`` per
+  time (the observer's path, :meth:`System.signal_series <sts_pin.system.System.signal_series>`).
 
 The system chains these into the Jacobian of the whole right-hand side; nothing outside
 :mod:`sts_pin.system` knows where a component sits in the global state vector (DESIGN.md §4).

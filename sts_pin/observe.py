@@ -74,8 +74,15 @@ class Observer:
         trajectory, torque_signal = system.trajectory, system.torque_signal
         if want_comb:
             comb[:] = trajectory.sample(t)[:, :2]
+        if want_torques:
+            # the drive of model-A: the PID torque, or the muscles' torque in a run with muscles
+            drives = system.signal_series(t, X, wanted)
+            tau_pid[:], tau_subject[:] = drives["model_a.pid.torque"], drives[subject]
+            if device:
+                tau_assist[:] = drives["assist.torque"]
+            drive = drives[torque_signal]
         body_v, body_a = mv.body, ma.body
-        for k, tk in enumerate(t.tolist()):
+        for k in range(n):
             if compliant:
                 ca, cva = xa[k, :half], xa[k, half:]
                 if want_com_v:
@@ -84,10 +91,7 @@ class Observer:
                     c_a, J_a, _ = ma.body.com_jacobian(ca)
                     com_a[k], com_a_vel[k] = c_a, J_a @ cva
                 if want_torques:
-                    sig = system.signals(tk, X[:, k], wanted)
-                    tau_pid[k], tau_drive = sig["model_a.pid.torque"], sig[torque_signal]
-                    tau_subject[k] = sig[subject]
-                    tau_net[k] = ma.net_torque(qa[k], va[k], tau_drive)
+                    tau_net[k] = ma.net_torque(qa[k], va[k], drive[k])
                 if want_seat:
                     seat_force[k] = ma.seat_force(ca, cva)[0]
                 if want_reactions:
@@ -101,12 +105,7 @@ class Observer:
                 cx, cy, J_a = body_a.com_values(q)
                 com_a[k], com_a_vel[k] = (cx, cy), J_a @ v
             if want_torques:
-                # the drive of model-A: the PID torque, or the muscles' torque in a run with muscles
-                sig = system.signals(tk, X[:, k], wanted)
-                tau_pid[k], tau_drive = sig["model_a.pid.torque"], sig[torque_signal]
-                tau_subject[k] = sig[subject]
-                if device:
-                    tau_assist[k] = sig["assist.torque"]
+                tau_drive = drive[k]
             if want_reactions:  # net torque, seat force and acceleration in one pass
                 tau_net[k], seat_force[k], acc = ma.observe(q, v, tau_drive)
                 forces, moment[k] = body_a.reaction_forces(q, v, acc, seat_force[k])

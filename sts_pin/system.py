@@ -194,6 +194,26 @@ class System:
             sig.update(out(t, x[s], sig))
         return sig
 
+    def signal_series(self, t: np.ndarray, X: np.ndarray, names: tuple[str, ...]) -> dict[str, np.ndarray]:
+        """The signals ``names`` at times ``t`` (n,) of states ``X`` (n_states × n), each n × k
+        (time first), the numbers of :meth:`signals` at each time. Vectorised over time when every
+        component they need has ``output_series`` (the PID, COMB), else time by time."""
+        producers = [c for c in reversed(self._producers)]
+        wanted, needed = set(names), []
+        for comp in producers:
+            if wanted & set(comp.outputs):
+                needed.append(comp)
+                wanted |= set(comp.inputs)
+        if not all(hasattr(c, "output_series") for c in needed):
+            rows = [self.signals(float(tk), X[:, k], names) for k, tk in enumerate(np.asarray(t).tolist())]
+            return {name: np.array([row[name] for row in rows]).reshape(len(rows), -1) for name in names}
+        sig = {name: X[s] for name, s in self._state_items}
+        for name, (s, A) in self._linear_items:
+            sig[name] = A @ X[s]
+        for comp in reversed(needed):
+            sig.update(comp.output_series(t, X[self.layout.slices[comp.name]], sig))
+        return {name: np.asarray(sig[name]).T for name in names}
+
     def _outputs_for(self, names: tuple[str, ...]) -> list:
         """The output functions (in order) that the signals ``names`` need, directly or not."""
         cached = self._needed.get(names)

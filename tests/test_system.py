@@ -121,3 +121,22 @@ def test_a_timed_model_gets_the_time():
     comp = BodyComponent(Timed(), (), pass_time=True)
     dx, _ = comp.evaluate(0.7, np.zeros(6), {})
     np.testing.assert_allclose(dx[3:], 0.7)
+
+
+@pytest.mark.parametrize("muscles", ["none", "hill"])
+def test_signal_series_gives_the_signals_time_by_time(muscles):
+    """System.signal_series (vectorised where the components allow: the PID) gives, bit for bit,
+    what System.signals gives at each time; the observer reads its torques from it."""
+    from sts_pin.paramtree import set_path
+    from sts_pin.simulate import build, solve
+    config = set_path(sts_pin.SimulationConfig(), "solver.t_end", 1.5)
+    config = set_path(config, "muscles", muscles)
+    system, init = build(config)
+    sol, _ = solve(system, init.x, config)
+    names = ("model_a.pid.torque", system.torque_signal)
+    series = system.signal_series(sol.t, sol.y, names)
+    for k in range(0, sol.t.size, 7):
+        at = system.signals(float(sol.t[k]), sol.y[:, k], names)
+        for name in names:
+            np.testing.assert_array_equal(series[name][k], at[name])
+    assert series["model_a.pid.torque"].shape == (sol.t.size, 3)

@@ -41,6 +41,13 @@ class JointPID:
     def output_signals(self, t, z, u):
         return {"model_a.pid.torque": np.array(self._values(z, u)[1])}
 
+    def output_series(self, t, Z, U):
+        """τ_CR over time: ``Z`` the integrals (3 × n), ``U`` the angle and rate signals (3 × n
+        each); the same operations as :meth:`_values`, per joint and time."""
+        error = U["model_v.q"] - U["model_a.q"]
+        return {"model_a.pid.torque": self.kp[:, None] * error
+                + self.kd[:, None] * (U["model_v.v"] - U["model_a.v"]) + self.ki[:, None] * Z}
+
     def _values(self, z, u) -> tuple[list[float], list[float]]:
         """(θ_V − θ_A, τ_CR) per joint in floats: numpy costs ~1 µs per call on three elements."""
         error = [a - b for a, b in zip(u["model_v.q"].tolist(), u["model_a.q"].tolist())]
