@@ -141,6 +141,20 @@ class ModelA:
     def acceleration(self, q, v, tau_pid) -> np.ndarray:
         return self.body.aba(q, v, np.array(self._drive(q, v, tau_pid)[2]))
 
+    def net_torque_series(self, Q, V, TAU) -> np.ndarray:
+        """:meth:`net_torque` at many times (n × 3 each), the same numbers (the observer's path)."""
+        return TAU - self.damping * V + self.cushion.torque_series(Q, V)
+
+    def seat_and_acceleration(self, q, v, net) -> tuple[float, np.ndarray]:
+        """(seat force, acceleration) of :meth:`observe` given its net torque ``net``."""
+        force, tau = 0.0, net
+        if self.seat is not None:
+            y, jy = self.body.hip_height_jacobian(q)
+            force = self.seat.force(y, float(jy @ v))[0]
+            if force:
+                tau = net + jy * force
+        return force, self.body.aba(q, v, tau)
+
     def observe(self, q, v, tau_pid) -> tuple[np.ndarray, float, np.ndarray]:
         """(net joint torque, seat force, acceleration) in one pass, the numbers of
         :meth:`net_torque`, :meth:`seat_force` and :meth:`acceleration`."""

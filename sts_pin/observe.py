@@ -81,6 +81,8 @@ class Observer:
             if device:
                 tau_assist[:] = drives["assist.torque"]
             drive = drives[torque_signal]
+            if not compliant:
+                tau_net[:] = ma.net_torque_series(qa, va, drive)
         body_v, body_a = mv.body, ma.body
         for k in range(n):
             if compliant:
@@ -104,15 +106,11 @@ class Observer:
             if want_com_a:
                 cx, cy, J_a = body_a.com_values(q)
                 com_a[k], com_a_vel[k] = (cx, cy), J_a @ v
-            if want_torques:
-                tau_drive = drive[k]
-            if want_reactions:  # net torque, seat force and acceleration in one pass
-                tau_net[k], seat_force[k], acc = ma.observe(q, v, tau_drive)
+            if want_reactions:  # seat force and acceleration in one pass, from the net torque
+                seat_force[k], acc = ma.seat_and_acceleration(q, v, tau_net[k])
                 forces, moment[k] = body_a.reaction_forces(q, v, acc, seat_force[k])
                 joint_forces[k], grf[k] = forces.ravel(), forces[3]
                 continue
-            if want_torques:
-                tau_net[k] = ma.net_torque(q, v, tau_drive)
             if want_seat:
                 seat_force[k] = ma.seat_force(q, v)[0]
         if want_comb:

@@ -49,13 +49,14 @@ def posture_family(body: Body, target: np.ndarray, lower: np.ndarray, upper: np.
                    start: PostureSolution, tol: float = 1e-7) -> tuple[np.ndarray, np.ndarray]:
     """Postures at both ends of the family that reaches ``target`` within the limits.
 
-    Bisects the ankle angle from the chosen solution towards each ankle limit; returns the two
-    end postures (rad), lowest ankle first.
+    Bisects the ankle angle from the chosen solution towards each ankle limit, each trial
+    decided by the bounded fixed-ankle solve (:func:`_ik_bounded`); returns the two end
+    postures (rad), lowest ankle first.
     """
     ends = []
     for bound in (lower[0], upper[0]):
         good, bad, guess = start.q[0], bound, start.q[1:]
-        trial = com_ik_fixed_ankle(body, target, bound, lower, upper, guess)
+        trial = _ik_bounded(body, target, bound, lower, upper, guess)
         if trial.residual < tol:
             ends.append(trial.q)
             continue
@@ -69,8 +70,8 @@ def posture_family(body: Body, target: np.ndarray, lower: np.ndarray, upper: np.
                 good, guess, found = mid, trial.q[1:], True
             else:
                 bad = mid
-        # the end posture itself by the bounded least squares, as every other posture
-        ends.append(com_ik_fixed_ankle(body, target, good, lower, upper, guess).q if found else start.q)
+        # the end posture itself: the last reachable trial's, which the search settled to 1e-16 m
+        ends.append(_ik_bounded(body, target, good, lower, upper, guess).q if found else start.q)
     return ends[0], ends[1]
 
 

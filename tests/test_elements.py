@@ -157,3 +157,20 @@ def test_model_v_torque_eq_16_and_44():
     w = np.array([0.1, -0.2, 0.3])
     tau_w, _ = model.torque(q, w, com, np.zeros(2))
     np.testing.assert_allclose(tau_w, -1e5 * J.T @ (J @ w) - np.array([70.0, 3.0, 5.0]) * w, rtol=1e-9)
+
+
+def test_cushion_torque_series_is_the_per_posture_torque(cushion):
+    """The observer's vectorised cushion torque equals the rhs's per-posture one, bit for bit,
+    inside, at and past the limits, past tangent_from, moving in and recovering."""
+    lo, hi, dmax = cushion.lower, cushion.upper, cushion.max_deformation
+    theta = np.array([0.5 * (lo + hi), lo, hi, hi + 0.5 * dmax, lo - 0.5 * dmax, hi + 0.97 * dmax,
+                      lo - 1.2 * dmax])
+    omega = np.array([[1.0, -1.0, 0.5], [0.0, 0.0, 0.0], [2.0, -2.0, 1.0], [1.0, -1.0, 0.0],
+                      [1.0, -1.0, 0.3], [-0.5, 0.5, 0.0], [-1.0, 1.0, 2.0]])
+    rng = np.random.default_rng(5)
+    theta = np.vstack([theta, 0.5 * (lo + hi) + rng.normal(scale=1.0, size=(50, 3))])
+    omega = np.vstack([omega, rng.normal(size=(50, 3))])
+    series = cushion.torque_series(theta, omega)
+    each = np.array([cushion.torque(th, w) for th, w in zip(theta, omega)])
+    np.testing.assert_array_equal(series, each)
+    assert np.count_nonzero(each) > 20  # many of them load a cushion

@@ -140,3 +140,30 @@ def test_signal_series_gives_the_signals_time_by_time(muscles):
         for name in names:
             np.testing.assert_array_equal(series[name][k], at[name])
     assert series["model_a.pid.torque"].shape == (sol.t.size, 3)
+
+
+def test_model_a_series_path_equals_observe():
+    """ModelA.net_torque_series and seat_and_acceleration (the observer's path) give observe's
+    net torque, seat force and acceleration bit for bit, seated or not, cushions loaded or not."""
+    from sts_pin.simulate import build, solve
+    config = sts_pin.SimulationConfig()
+    system, init = build(config)
+    sol, _ = solve(system, init.x, config)
+    ma = system.model_a
+    rng = np.random.default_rng(3)
+    X = np.hstack([sol.y, sol.y + np.vstack([np.zeros((6, sol.t.size)),
+                                             rng.normal(scale=0.3, size=(6, sol.t.size)),
+                                             np.zeros((3, sol.t.size))])])
+    Q, V = X[6:9].T, X[9:12].T
+    tau = rng.normal(scale=50.0, size=Q.shape)
+    net = ma.net_torque_series(Q, V, tau)
+    seated = loaded = 0
+    for k in range(0, len(Q), 3):
+        want_net, want_force, want_acc = ma.observe(Q[k], V[k], tau[k])
+        force, acc = ma.seat_and_acceleration(Q[k], V[k], net[k])
+        np.testing.assert_array_equal(net[k], want_net)
+        assert force == want_force
+        np.testing.assert_array_equal(acc, want_acc)
+        seated += force > 0
+        loaded += ma.cushion.fraction(Q[k]).max() > 0
+    assert seated > 10 and loaded > 10

@@ -97,6 +97,17 @@ class Cushion:
             tau.append(-c2 * f * sign - into * f * w)
         return tau
 
+    def torque_series(self, theta: np.ndarray, omega: np.ndarray) -> np.ndarray:
+        """:meth:`torque` of many postures at once (n × 3 each, rad and rad/s), N m: the same
+        operations as :meth:`torque_values`, per element."""
+        d = self.deformation(theta)
+        r = np.abs(d) / self.max_deformation
+        r0 = self._r0
+        with np.errstate(divide="ignore", invalid="ignore"):
+            f = np.where(r > r0, self._f0 + self._df0 * (r - r0), r * r / (1.0 - r * r))
+        into = np.where(d * omega >= 0.0, self.damping, 0.0)
+        return -self.stiffness * f * np.sign(d) - into * f * omega
+
     def torque_and_partials(self, theta: np.ndarray, omega: np.ndarray):
         """Cushion torque (N m) and its diagonal partials ∂τ/∂θ (N m/rad), ∂τ/∂ω (N m s/rad)."""
         tau, dq, dv = [], [], []
