@@ -105,6 +105,9 @@ def one_runs(repeats: int, configs: list) -> list[dict]:
     for k, (system, sol, stats) in enumerate(last):
         out = {key: statistics.median(v) for key, v in times[k].items()}
         out["build_plus_label_over_solve"] = (out["build"] + out["label"]) / out["solve"]
+        per_run = [(b + lb) / sv for b, sv, lb in zip(times[k]["build"], times[k]["solve"], times[k]["label"])]
+        out["build_plus_label_over_solve_per_run"] = {"median": statistics.median(per_run),
+                                                      "min": min(per_run), "max": max(per_run)}
         out["nfev"], out["njev"] = stats["nfev"], stats["njev"]
         idx = np.linspace(0, sol.y.shape[1] - 1, 40).astype(int)
         out["rhs"] = rhs_against_pinocchio(system, [(float(sol.t[i]), sol.y[:, i].copy()) for i in idx])
@@ -141,7 +144,9 @@ def _print(label: str, part: dict, args) -> None:
     r, th = part["one_run"], part["throughput"]
     print(f"{label}: one default run (median of {args.repeats}): build {r['build']:.3f} s, solve "
           f"{r['solve']:.3f} s ({r['nfev']} rhs calls, {r['njev']} Jacobians), label {r['label']:.3f} s; "
-          f"(build + label) / solve = {r['build_plus_label_over_solve']:.2f}")
+          f"(build + label) / solve = {r['build_plus_label_over_solve']:.2f}; run by run "
+          f"{r['build_plus_label_over_solve_per_run']['median']:.2f} "
+          f"({r['build_plus_label_over_solve_per_run']['min']:.2f}-{r['build_plus_label_over_solve_per_run']['max']:.2f})")
     print(f"{label}: rhs {r['rhs']['rhs_us']:.1f} us per call, its {r['rhs']['pinocchio_calls_per_rhs']:.0f} "
           f"Pinocchio calls {r['rhs']['pinocchio_us']:.1f} us: ratio {r['rhs']['ratio']:.2f}")
     for w in (1, 2) if th else ():

@@ -142,7 +142,11 @@ class ModelA:
         return self.body.aba(q, v, np.array(self._drive(q, v, tau_pid)[2]))
 
     def net_torque_series(self, Q, V, TAU) -> np.ndarray:
-        """:meth:`net_torque` at many times (n × 3 each), the same numbers (the observer's path)."""
+        """:meth:`net_torque` at many times (n × 3 each), the same numbers (the observer's path;
+        a few times, as a peak search asks, go one by one in floats, cheaper there)."""
+        if len(Q) <= 4:
+            return np.array([self._net_torque_values(q, v, tau) for q, v, tau in
+                             zip(Q.tolist(), V.tolist(), np.asarray(TAU).tolist())]).reshape(len(Q), 3)
         return TAU - self.damping * V + self.cushion.torque_series(Q, V)
 
     def seat_and_acceleration(self, q, v, net) -> tuple[float, np.ndarray]:

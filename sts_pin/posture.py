@@ -183,20 +183,18 @@ def closest_posture(body: Body, target: np.ndarray, lower: np.ndarray, upper: np
                     guesses: tuple = ()) -> PostureSolution:
     """The posture within [lower, upper] whose COM comes closest to ``target`` (any ankle).
 
-    Projected Gauss-Newton steps from a few seeds (it crosses the straight-knee singularity
-    where a trust-region search stalls), then bounded least squares from the best point.
+    Projected Gauss-Newton steps with an active set from a few seeds (it crosses the
+    straight-knee singularity where a trust-region search stalls), then bounded least squares
+    from a seed's point where they do not reach the target.
     """
     seeds = list(guesses) + [np.radians([90.0, -90.0, 100.0]), np.radians([88.0, -15.0, 15.0]),
                              0.5 * (lower + upper)]
     best = None
     for seed in seeds:
         q = np.clip(np.asarray(seed, dtype=float), lower, upper)
-        for _ in range(50):
-            com, J = body.com_jacobian(q)
-            r = target - com
-            if r @ r < 1e-20:
-                break
-            q = np.clip(q + J.T @ np.linalg.lstsq(J @ J.T, r, rcond=None)[0], lower, upper)
+        # the active set holds a joint at the bound it presses on (the seated ankle at 90°),
+        # where clipped steps would creep towards it for all their iterations
+        q, _ = _projected_gauss_newton(body, target, q, lower, upper, iterations=50, accuracy=1e-10)
         if np.linalg.norm(target - body.com(q)) > 1e-9:
             sol = least_squares(lambda qq: body.com(qq) - target, np.clip(q, lower + 1e-9, upper - 1e-9),
                                 jac=lambda qq: body.com_jacobian(qq)[1], bounds=(lower, upper),

@@ -24,6 +24,10 @@ import numpy as np
 from .params import JOINTS
 
 
+_FEW_TIMES = 4
+"""Up to this many times, :meth:`System.signal_series` evaluates time by time."""
+
+
 class StateLayout:
     """Offsets and labels of the components' states in one vector."""
 
@@ -197,14 +201,15 @@ class System:
     def signal_series(self, t: np.ndarray, X: np.ndarray, names: tuple[str, ...]) -> dict[str, np.ndarray]:
         """The signals ``names`` at times ``t`` (n,) of states ``X`` (n_states × n), each n × k
         (time first), the numbers of :meth:`signals` at each time. Vectorised over time when every
-        component they need has ``output_series`` (the PID, COMB), else time by time."""
+        component they need has ``output_series`` (the PID) and there are more than a few times
+        (numpy's cost per call outweighs a handful of float evaluations), else time by time."""
         producers = [c for c in reversed(self._producers)]
         wanted, needed = set(names), []
         for comp in producers:
             if wanted & set(comp.outputs):
                 needed.append(comp)
                 wanted |= set(comp.inputs)
-        if not all(hasattr(c, "output_series") for c in needed):
+        if np.size(t) <= _FEW_TIMES or not all(hasattr(c, "output_series") for c in needed):
             rows = [self.signals(float(tk), X[:, k], names) for k, tk in enumerate(np.asarray(t).tolist())]
             return {name: np.array([row[name] for row in rows]).reshape(len(rows), -1) for name in names}
         sig = {name: X[s] for name, s in self._state_items}

@@ -722,13 +722,18 @@ def anticipating_solve():
 
 
 def test_pid_rate_is_the_time_derivative_of_the_pid_torque(anticipating_solve):
-    """dτ_d/dt from both accelerations against central differences of τ_d along the solution."""
+    """dτ_d/dt from both accelerations against central differences of τ_d along the motion:
+    τ_d is a function of the state alone, so its rate is its change along ẋ = rhs(t, x) (the
+    differences step along the rhs itself, not along the dense output's interpolant, whose
+    derivative carries the solver's local error)."""
     system, sol, _ = anticipating_solve
     for t in (0.8, 1.5, 2.6):
-        h = 1e-5
-        tau = [system.signals(s, sol.dense(s))["model_a.pid.torque"] for s in (t - h, t + h)]
-        rate = system.signals(t, sol.dense(t))["model_a.pid.torque_rate"]
-        np.testing.assert_allclose(rate, (tau[1] - tau[0]) / (2 * h), rtol=2e-3, atol=5.0)
+        x = sol.dense(t)
+        xdot = system.rhs(t, x)
+        h = 1e-6
+        tau = [system.signals(t, x + s * h * xdot)["model_a.pid.torque"] for s in (-1.0, 1.0)]
+        rate = system.signals(t, x)["model_a.pid.torque_rate"]
+        np.testing.assert_allclose(rate, (tau[1] - tau[0]) / (2 * h), rtol=1e-5, atol=1e-3)
         assert np.abs(rate).max() > 50.0
 
 
