@@ -63,11 +63,6 @@ def fuse(system) -> "FusedRhs | None":
     return FusedRhs(system) if _covered(system) else None
 
 
-def _cushion_vector(cushion) -> np.ndarray:
-    return np.array([*cushion._lower, *cushion._upper, *cushion._max_deformation,
-                     cushion.stiffness, cushion.damping, cushion._r0, cushion._f0, cushion._df0])
-
-
 class FusedRhs:
     """``rhs(t, x)`` of a covered system, and the signals of its last call (for the Jacobian)."""
 
@@ -81,7 +76,7 @@ class FusedRhs:
         self._a = ba.aba
         self._v_param = np.array([bv._moving_share, *bv._foot_term, mv.pd.stiffness, mv.pd.damping,
                                   *mv._learned_damping])
-        self._v_cushion, self._a_cushion = _cushion_vector(mv.cushion), _cushion_vector(ma.cushion)
+        self._v_cushion, self._a_cushion = mv.cushion.kernel_parameters(), ma.cushion.kernel_parameters()
         self._gains = np.array([*pid._kp, *pid._kd, *pid._ki])
         self._damping = np.array(ma._damping)
         plan = self._plan = mv.seat_plan

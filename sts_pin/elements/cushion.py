@@ -37,6 +37,12 @@ class Cushion:
         self._lower, self._upper = self.lower.tolist(), self.upper.tolist()
         self._max_deformation = self.max_deformation.tolist()
 
+    def kernel_parameters(self) -> np.ndarray:
+        """(lower[3], upper[3], max_deformation[3] in rad, C2 in N m, R2 in N m s/rad, r0,
+        f(r0), f'(r0)): the layout of :func:`sts_pin.kernels.chain.cushion`."""
+        return np.array([*self._lower, *self._upper, *self._max_deformation, self.stiffness,
+                         self.damping, self._r0, self._f0, self._df0])
+
     def deformation(self, theta: np.ndarray) -> np.ndarray:
         """Signed deformation θ_d beyond the limits (0 inside), rad."""
         # minimum/maximum rather than np.clip: the same numbers at half the cost on 3 elements
