@@ -14,8 +14,10 @@ It covers the structures most runs have, and :func:`fuse` returns None for any o
 then uses its components): rigid joints; any COMB; the seat and the seat plan on or off; no
 assistive device; muscles ``none`` or ``hill`` with the rigid tendon and the anticipating rule
 (the default ``lookahead``). The muscles' own kernels are the components' methods, fallbacks
-included. The components stay the definition: the Jacobian, the outputs and every other
-structure use them, and ``tests/test_fused.py`` holds this rhs and its signals to theirs.
+included. The components stay the definition: the outputs and every other structure use them,
+the Jacobian is their partials (chained here by the chain rule written out for the two
+structures: the generic chaining's numpy products, a few µs each, were 40-130 µs of it), and
+``tests/test_fused.py`` holds this rhs, its signals and its Jacobian to the components'.
 ``solver.fused_rhs = false`` turns it off.
 """
 from __future__ import annotations
@@ -91,6 +93,7 @@ class FusedRhs:
         self._last = None
         # the kernels write into these (read by signals() only at the last call's point)
         self._tau_v, self._demand, self._tau_a = np.empty(3), np.empty(3), np.empty(3)
+        self._prepare_jacobian(system)
 
     def _model_v(self, t, x):
         """(COMB, model-V's acceleration)."""
@@ -141,6 +144,68 @@ class FusedRhs:
         rate = chain.pid_rate(x, acc_v, acc_a, self._gains)
         self._last = (comb, acc_v, demand, acc_a, torque, G, b, rate)
         return chain.pack(x, acc_v, acc_a, mus.activation_rate_at(G, b, rate, a))
+
+    # ---- the Jacobian -------------------------------------------------------------------
+    def _prepare_jacobian(self, system) -> None:
+        """The constant parts of the chain rule, from the constant components' own partials:
+        the PID's rows (ż = θ_V − θ_A), dτ_d/dx, and the state part of dτ_d/dt."""
+        n = system.layout.size
+        cols = system._state_signals
+        self._n, self._cols = n, cols
+        pid = system["model_a.pid"].partials(0.0, None, None)
+        self._jac0 = np.zeros((n, n))
+        rows = self._jac0[system.layout.slices["model_a.pid"]]
+        for name, d in pid.dx_du.items():
+            rows[:, cols[name]] += d
+        self._demand_dx = np.zeros((3, n))
+        self._demand_dx[:, system.layout.slices["model_a.pid"]] += pid.dy_dx["model_a.pid.torque"]
+        self._place(self._demand_dx, pid.dy_du["model_a.pid.torque"])
+        self._body_v, self._body_a = system["model_v"], system["model_a"]
+        if self.muscles is None:
+            return
+        self._stage = system["muscles.joint_torque"]
+        rate = system["model_a.pid.rate"].partials(0.0, None, None).dy_du["model_a.pid.torque_rate"]
+        self._rate_dx = np.zeros((3, n))
+        self._place(self._rate_dx, {k: d for k, d in rate.items() if k in cols})
+        self._rate_acc = rate["model_v.acceleration"], rate["model_a.acceleration"]
+
+    def _place(self, target, blocks: dict) -> None:
+        for name, d in blocks.items():
+            if name == "model_a.pid.torque":
+                target += d @ self._demand_dx
+            else:
+                target[:, self._cols[name]] += d
+
+    def jacobian(self, t, x, sig) -> np.ndarray:
+        """∂(rhs)/∂x: the components' own partials chained as :meth:`System.jacobian
+        <sts_pin.system.System.jacobian>` chains them, written out for the covered structures
+        (about a fifth of the generic chaining's cost; tests hold the two equal)."""
+        jac = self._jac0.copy()
+        pv = self._body_v.partials(t, x[0:6], sig)
+        jac[0:6, 0:6] = pv.dx_dx
+        pa = self._body_a.partials(t, x[6:12], sig)
+        drive = pa.dx_du[self._body_a.torque_input]                 # ∂(q̇, v̇)_A/∂τ, 6 × 3
+        jac[6:12, 6:12] += pa.dx_dx
+        if self.muscles is None:
+            jac[6:12] += drive @ self._demand_dx
+            return jac
+        stage = self._stage.partials(t, _EMPTY, sig).dy_du
+        torque_dx = np.zeros((3, self._n))
+        self._place(torque_dx, stage["muscles.torque"])
+        jac[6:12] += drive @ torque_dx
+        # dτ_d/dt reads both accelerations, whose du/dx are the bodies' v̇ rows just assembled
+        to_v, to_a = self._rate_acc
+        rate_dx = self._rate_dx + to_v @ jac[3:6] + to_a @ jac[9:12]
+        gain_dx, bias_dx = np.zeros((27, self._n)), np.zeros((3, self._n))
+        self._place(gain_dx, stage["muscles.gain"])
+        self._place(bias_dx, stage["muscles.bias"])
+        pm = self.muscles.partials(t, x[15:15 + self._n_act], sig)
+        rows = jac[15:15 + self._n_act]
+        rows[:, 15:15 + self._n_act] += pm.dx_dx
+        du = pm.dx_du
+        rows += du["muscles.gain"] @ gain_dx + du["muscles.bias"] @ bias_dx \
+            + du["model_a.pid.torque_rate"] @ rate_dx
+        return jac
 
     def signals(self, state_signals: dict) -> dict:
         """The signals of the last call (added to ``state_signals``, the state's copies): those

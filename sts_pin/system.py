@@ -14,8 +14,8 @@ The Jacobian is chained from each component's own partials: for each component i
 ∂(its derivative)/∂x = ∂f/∂x_own + Σ ∂f/∂u · du/dx, and its outputs' du/dx likewise.
 
 Where :mod:`sts_pin.fused` covers the structure (``use_fused``), the rhs is its one-pass
-restatement of the components instead; the Jacobian and the signals still come from the
-components.
+restatement of the components instead, and the Jacobian chains the same component partials by
+the chain rule written out for that structure; the signals still come from the components.
 """
 from __future__ import annotations
 
@@ -232,15 +232,25 @@ class System:
         return cached
 
     def jacobian(self, t: float, x: np.ndarray) -> np.ndarray:
-        """∂(rhs)/∂x, chained from each component's own partials."""
+        """∂(rhs)/∂x, chained from each component's own partials (by the fused rhs's written-out
+        chain rule where it covers the structure, else :meth:`chained_jacobian`)."""
         self.n_jac += 1
-        n = self.layout.size
         last = self._last
         if last is not None and last[0] == t and np.array_equal(last[1], x):
             # LSODA asks for the Jacobian where it last evaluated the rhs
             sig = last[2] if last[2] is not None else self.fused.signals(self._state_values(last[1]))
         else:
             sig = self.signals(t, x)
+        if self.fused is not None and self.fused_jacobian:
+            return self.fused.jacobian(t, x, sig)
+        return self.chained_jacobian(t, x, sig)
+
+    fused_jacobian = True
+    """With a fused rhs, chain the partials as it writes the chain rule out for its structure."""
+
+    def chained_jacobian(self, t: float, x: np.ndarray, sig: dict) -> np.ndarray:
+        """∂(rhs)/∂x chained from each component's own partials at (t, x) with its signals."""
+        n = self.layout.size
         cols = self._state_signals          # a state-copy signal's du/dx selects these columns
         linear = self._linear_signals       # a linear state signal's du/dx is its matrix
         dsig: dict[str, np.ndarray] = {}    # du/dx of the other signals that depend on x

@@ -78,6 +78,23 @@ def test_fused_rhs_and_signals_equal_the_components(case):
     assert outside >= 3, "the pushed states should load the cushions"
 
 
+@pytest.mark.parametrize("case", ["default", "hill", "hill without reserves", "no seat plan", "no seat"])
+def test_fused_jacobian_equals_the_generic_chain_rule(case):
+    """FusedRhs.jacobian writes the chain rule out for the covered structures: it must give
+    System.chained_jacobian's matrix, from the same component partials, at states of a run and
+    pushed past the limits."""
+    config = _config(COVERED[case])
+    system, init = build(config)
+    rng = np.random.default_rng(11)
+    for t, x in _states(system, init.x, config, rng)[::2]:
+        system.rhs(t, x)
+        fused = system.jacobian(t, x)
+        system.fused_jacobian = False
+        chained = system.jacobian(t, x)
+        system.fused_jacobian = True
+        np.testing.assert_allclose(fused, chained, rtol=1e-12, atol=1e-9, err_msg=f"{case} at t = {t}")
+
+
 def test_the_jacobian_of_a_fused_run_is_the_components_one():
     system, init = build(_config({"muscles": "hill"}))
     x = init.x.copy()
