@@ -99,6 +99,7 @@ class System:
         self._outputs = [(getattr(c, "output_signals", None) or (lambda t, x, u, c=c: c.evaluate(t, x, u)[1]),
                           self.layout.slices[c.name]) for c in self._producers]
         self._needed: dict[tuple[str, ...], list] = {}
+        self._series_plan: dict[tuple[str, ...], list | bool] = {}
         self._state_items = list(self._state_signals.items())
         self._linear_items = list(self._linear_signals.items())
         self.n_rhs = 0
@@ -203,20 +204,25 @@ class System:
         (time first), the numbers of :meth:`signals` at each time. Vectorised over time when every
         component they need has ``output_series`` (the PID) and there are more than a few times
         (numpy's cost per call outweighs a handful of float evaluations), else time by time."""
-        producers = [c for c in reversed(self._producers)]
-        wanted, needed = set(names), []
-        for comp in producers:
-            if wanted & set(comp.outputs):
-                needed.append(comp)
-                wanted |= set(comp.inputs)
-        if np.size(t) <= _FEW_TIMES or not all(hasattr(c, "output_series") for c in needed):
+        names = tuple(dict.fromkeys(names))
+        vectorised = self._series_plan.get(names)
+        if vectorised is None:
+            wanted, needed = set(names), []
+            for comp in reversed(self._producers):
+                if wanted & set(comp.outputs):
+                    needed.append(comp)
+                    wanted |= set(comp.inputs)
+            vectorised = self._series_plan[names] = (
+                [(c, self.layout.slices[c.name]) for c in reversed(needed)]
+                if all(hasattr(c, "output_series") for c in needed) else False)
+        if np.size(t) <= _FEW_TIMES or vectorised is False:
             rows = [self.signals(float(tk), X[:, k], names) for k, tk in enumerate(np.asarray(t).tolist())]
             return {name: np.array([row[name] for row in rows]).reshape(len(rows), -1) for name in names}
         sig = {name: X[s] for name, s in self._state_items}
         for name, (s, A) in self._linear_items:
             sig[name] = A @ X[s]
-        for comp in reversed(needed):
-            sig.update(comp.output_series(t, X[self.layout.slices[comp.name]], sig))
+        for comp, s in vectorised:
+            sig.update(comp.output_series(t, X[s], sig))
         return {name: np.asarray(sig[name]).T for name in names}
 
     def _outputs_for(self, names: tuple[str, ...]) -> list:
