@@ -16,6 +16,8 @@ Two helper models make force Jacobians exact and cheap (DESIGN.md §3):
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pinocchio as pin
 
@@ -88,6 +90,13 @@ class Body:
         self._hip = _PointModel(hip_model, 1.0)
 
         self._joint_ids = tuple(self.model.getJointId(j) for j in ("ankle", "knee", "hip"))
+        # reaction_forces' external forces per joint, all zero but the seat's
+        self._fext = pin.StdVec_Force()
+        for _ in range(self.model.njoints):
+            self._fext.append(pin.Force.Zero())
+        self._hip_id = self.model.getJointId("hip")
+        self._zero_force = pin.Force.Zero()
+        self._check_planar_frames()
         # data.com[0] is a view of the Data's own storage (fixed at createData): read after each
         # jacobianCenterOfMass, it spares converting the vector anew per call (~1 µs)
         self._com_view = self.data.com[0]
@@ -195,40 +204,53 @@ class Body:
 
         Each row is the force that the link below exerts on the link above (the ground on the
         foot, the foot on the shank, …): the constraint force of Pinocchio's RNEA (``data.f``, the
-        parent's force on the child, in the joint frame) moved to world axes. The seat pushes on
+        parent's force on the child, in the joint frame) turned to world axes. The seat pushes on
         the HAT (with pelvis) at the hip joint centre, so while seated it relieves the hip, knee
         and ankle alike. The ground row is from the static foot's balance: the ankle force plus
         the foot's weight.
+
+        The joint frames turn about z by the summed joint angles (checked at construction), so
+        the turn to world axes is a planar rotation of each force's (x, y), and the seat's
+        force at the hip joint centre is, in the hip's frame, that rotation's inverse of (0, F)
+        with no moment: a third less than Pinocchio's SE3 actions here, per time of the outputs.
         """
         model, data = self.model, self.data
-        if not hasattr(self, "_fext"):  # external forces per joint, all zero but the seat's
-            self._fext = pin.StdVec_Force()
-            for _ in range(model.njoints):
-                self._fext.append(pin.Force.Zero())
-            self._hip_id = model.getJointId("hip")
-            self._zero_force = pin.Force.Zero()
         fext, hip = self._fext, self._hip_id
-        pin.forwardKinematics(model, data, q)  # rnea leaves oMi alone
-        placements = data.oMi
+        q0, q1, q2 = np.asarray(q, dtype=float).tolist()
+        angles = (q0, q0 + q1, q0 + q1 + q2)
         if seat_force:
-            hip_placement = placements[hip]
-            px, _, pz = hip_placement.translation
-            # the seat's (0, F, 0) at the hip joint centre p: its moment about the origin is p × f
-            f = pin.Force(np.array([0.0, seat_force, 0.0]), np.array([-pz * seat_force, 0.0, px * seat_force]))
-            fext[hip] = hip_placement.actInv(f)
+            c, s = math.cos(angles[2]), math.sin(angles[2])
+            fext[hip] = pin.Force(np.array([s * seat_force, c * seat_force, 0.0]), _ZERO3)
         else:
             fext[hip] = self._zero_force
         pin.rnea(model, data, q, v, a, fext)
         out = np.empty((4, 2))
         joint_forces = data.f
-        world = [placements[jid].act(joint_forces[jid]) for jid in self._joint_ids]
-        for row, force in enumerate(world):
-            out[row] = force.linear[:2]
-        ankle = world[0]
+        for row, (jid, angle) in enumerate(zip(self._joint_ids, angles)):
+            force = joint_forces[jid]
+            fx, fy, _ = force.linear.tolist()
+            c, s = math.cos(angle), math.sin(angle)
+            out[row, 0], out[row, 1] = c * fx - s * fy, s * fx + c * fy
+            if row == 0:
+                ankle_moment = force.angular[2]  # about the ankle joint centre, unchanged by the turn
         weight = self.foot_mass * self.params.gravity
         out[3] = out[0] + np.array([0.0, weight])
-        moment = ankle.angular[2] + weight * self.foot_com[0]
+        px, py = self.ankle_position
+        moment = ankle_moment + px * out[0, 1] - py * out[0, 0] + weight * self.foot_com[0]
         return out, float(moment)
+
+    def _check_planar_frames(self) -> None:
+        """reaction_forces turns forces by the summed joint angles: the joint frames must turn
+        about z from world-aligned frames, with the ankle's centre at ``ankle_position``."""
+        q = np.array([0.3, -0.7, 1.1])
+        pin.forwardKinematics(self.model, self.data, q)
+        for jid, angle in zip(self._joint_ids, np.cumsum(q)):
+            c, s = np.cos(angle), np.sin(angle)
+            turn = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+            if not np.allclose(self.data.oMi[jid].rotation, turn, atol=1e-12):
+                raise RuntimeError(f"joint {self.model.names[jid]} does not turn about z from an aligned frame")
+        if not np.allclose(self.data.oMi[self._joint_ids[0]].translation[:2], self.ankle_position, atol=1e-12):
+            raise RuntimeError("the ankle joint centre is not at the foot's length")
 
     def ground_reaction(self, q, v, a, seat_force: float) -> tuple[np.ndarray, float]:
         """Ground reaction on the foot (Fx, Fy) in N and its moment about GTC (z) in N m.

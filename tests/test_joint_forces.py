@@ -119,3 +119,34 @@ def test_joint_reaction_figure_plots_the_file_and_skips_older_folders(default_ru
     knee = axes[1].get_lines()[0].get_ydata()
     np.testing.assert_allclose(knee, default_run.joint_forces[:, 3])
     assert BUILDERS["joint_reactions"](dataclasses.replace(tables, joint_forces=None), PlotOptions()) is None
+
+
+def test_reaction_forces_equal_pinocchios_se3_actions():
+    """Body.reaction_forces turns the RNEA's joint forces to world axes by the summed joint
+    angles: it must give what Pinocchio's own SE3 actions give (oMi.act(f), the seat's force
+    moved into the hip frame by actInv), seated and not, at arbitrary postures and motions."""
+    import pinocchio as pin
+
+    from sts_pin.body import Body
+    body = Body()
+    model, data = body.model, body.data
+    rng = np.random.default_rng(4)
+    ids = [model.getJointId(j) for j in ("ankle", "knee", "hip")]
+    for k in range(40):
+        q, v, a = rng.normal(size=3), rng.normal(size=3), rng.normal(scale=5.0, size=3)
+        seat = 0.0 if k % 2 else float(rng.uniform(10.0, 500.0))
+        got, moment = body.reaction_forces(q, v, a, seat)
+        pin.forwardKinematics(model, data, q)
+        fext = pin.StdVec_Force()
+        for _ in range(model.njoints):
+            fext.append(pin.Force.Zero())
+        if seat:
+            hip = data.oMi[ids[2]]
+            px, _, pz = hip.translation
+            fext[ids[2]] = hip.actInv(pin.Force(np.array([0.0, seat, 0.0]), np.array([-pz * seat, 0.0, px * seat])))
+        pin.rnea(model, data, q, v, a, fext)
+        world = [data.oMi[j].act(data.f[j]) for j in ids]
+        weight = body.foot_mass * body.params.gravity
+        want = np.array([w.linear[:2] for w in world] + [world[0].linear[:2] + np.array([0.0, weight])])
+        np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-9)
+        assert moment == pytest.approx(world[0].angular[2] + weight * body.foot_com[0], rel=1e-12, abs=1e-9)
