@@ -31,14 +31,21 @@ class PostureSolution:
 
 def com_ik_fixed_ankle(body: Body, target: np.ndarray, ankle: float, lower: np.ndarray,
                        upper: np.ndarray, guess: np.ndarray | None = None) -> PostureSolution:
-    """Knee and hip that put the four-link COM on ``target`` with the ankle held at ``ankle``."""
+    """Knee and hip that put the four-link COM on ``target`` with the ankle held at ``ankle``:
+    the projected Gauss-Newton solve (:func:`_ik_bounded`) where it reaches the target to
+    1e-12 m, else the bounded least squares from the same guess."""
+    start = _SEATED_GUESS if guess is None else guess
+    quick = _ik_bounded(body, target, ankle, lower, upper, start)
+    if quick.residual < 1e-12:
+        return quick
+
     def residual(kh):
         return body.com(np.array([ankle, kh[0], kh[1]])) - target
 
     def jac(kh):
         return body.com_jacobian(np.array([ankle, kh[0], kh[1]]))[1][:, 1:]
 
-    x0 = np.clip(_SEATED_GUESS if guess is None else guess, lower[1:] + 1e-9, upper[1:] - 1e-9)
+    x0 = np.clip(start, lower[1:] + 1e-9, upper[1:] - 1e-9)
     sol = least_squares(residual, x0, jac=jac, bounds=(lower[1:], upper[1:]), xtol=1e-14,
                         ftol=1e-14, gtol=1e-14)
     q = np.array([ankle, sol.x[0], sol.x[1]])
