@@ -162,8 +162,8 @@ class ModelA:
     def observe(self, q, v, tau_pid) -> tuple[np.ndarray, float, np.ndarray]:
         """(net joint torque, seat force, acceleration) in one pass, the numbers of
         :meth:`net_torque`, :meth:`seat_force` and :meth:`acceleration`."""
-        net, force, tau = self._drive(q, v, tau_pid)
-        return np.array(net), force, self.body.aba(q, v, np.array(tau))
+        net = np.array(self._net_torque_values(q.tolist(), v.tolist(), np.asarray(tau_pid).tolist()))
+        return (net, *self.seat_and_acceleration(q, v, net))
 
     def acceleration_partials(self, q, v, tau_pid):
         """(∂q̈/∂q, ∂q̈/∂v, ∂q̈/∂τ_CR = M⁻¹) of model-A."""

@@ -143,7 +143,7 @@ def test_signal_series_gives_the_signals_time_by_time(muscles):
 
 
 def test_model_a_series_path_equals_observe():
-    """ModelA.net_torque_series and seat_and_acceleration (the observer's path) give observe's
+    """ModelA.net_torque_series and seat_and_acceleration (the observer's path) give the rhs's
     net torque, seat force and acceleration bit for bit, seated or not, cushions loaded or not."""
     from sts_pin.simulate import build, solve
     config = sts_pin.SimulationConfig()
@@ -159,11 +159,15 @@ def test_model_a_series_path_equals_observe():
     net = ma.net_torque_series(Q, V, tau)
     seated = loaded = 0
     for k in range(0, len(Q), 3):
-        want_net, want_force, want_acc = ma.observe(Q[k], V[k], tau[k])
+        # the rhs's own float path (ModelA._drive): net torque, seat force, acceleration
+        want_net = ma.net_torque(Q[k], V[k], tau[k])
+        want_force = ma.seat_force(Q[k], V[k])[0]
+        want_acc = ma.acceleration(Q[k], V[k], tau[k])
         force, acc = ma.seat_and_acceleration(Q[k], V[k], net[k])
         np.testing.assert_array_equal(net[k], want_net)
         assert force == want_force
         np.testing.assert_array_equal(acc, want_acc)
+        np.testing.assert_array_equal(ma.observe(Q[k], V[k], tau[k])[2], want_acc)
         seated += force > 0
         loaded += ma.cushion.fraction(Q[k]).max() > 0
     assert seated > 10 and loaded > 10
