@@ -208,10 +208,11 @@ class FusedRhs:
         return jac
 
     def signals(self, state_signals: dict) -> dict:
-        """The signals of the last call (added to ``state_signals``, the state's copies): those
-        :meth:`System.signals <sts_pin.system.System.signals>` gives at the same point."""
+        """The signals of the last call, added to ``state_signals`` (the state's copies, a
+        dict the caller hands over): those :meth:`System.signals
+        <sts_pin.system.System.signals>` gives at the same point."""
         comb, acc_v, demand, acc_a, *muscle = self._last
-        sig = dict(state_signals)
+        sig = state_signals
         sig["comb.position"] = np.array(comb[:2])
         sig["comb.velocity"] = np.array(comb[2:])
         sig["model_a.pid.torque"] = demand.copy()

@@ -127,19 +127,8 @@ class ModelA:
         force, df_dy, df_dvy = self.seat.force(point[1], J[1] @ v)
         return force, df_dy, df_dvy, J
 
-    def _drive(self, q, v, tau_pid) -> tuple[list[float], float, list[float]]:
-        """(net torque, seat force, net torque plus the seat's J_hip,yᵀ F) in floats."""
-        net = self._net_torque_values(q.tolist(), v.tolist(), tau_pid.tolist())
-        force, tau = 0.0, net
-        if self.seat is not None:
-            y, jy = self.body.hip_height_jacobian(q)
-            force = self.seat.force(y, float(jy @ v))[0]
-            if force:
-                tau = [ti + j * force for ti, j in zip(net, jy.tolist())]
-        return net, force, tau
-
     def acceleration(self, q, v, tau_pid) -> np.ndarray:
-        return self.body.aba(q, v, np.array(self._drive(q, v, tau_pid)[2]))
+        return self.seat_and_acceleration(q, v, self.net_torque(q, v, tau_pid))[1]
 
     def net_torque_series(self, Q, V, TAU) -> np.ndarray:
         """:meth:`net_torque` at many times (n × 3 each), the same numbers (the observer's path;
@@ -150,7 +139,8 @@ class ModelA:
         return TAU - self.damping * V + self.cushion.torque_series(Q, V)
 
     def seat_and_acceleration(self, q, v, net) -> tuple[float, np.ndarray]:
-        """(seat force, acceleration) of :meth:`observe` given its net torque ``net``."""
+        """(seat force in N, acceleration in rad/s²) under the net torque ``net`` (N m) plus the
+        seat's J_hip,yᵀ F."""
         force, tau = 0.0, net
         if self.seat is not None:
             y, jy = self.body.hip_height_jacobian(q)
@@ -162,7 +152,7 @@ class ModelA:
     def observe(self, q, v, tau_pid) -> tuple[np.ndarray, float, np.ndarray]:
         """(net joint torque, seat force, acceleration) in one pass, the numbers of
         :meth:`net_torque`, :meth:`seat_force` and :meth:`acceleration`."""
-        net = np.array(self._net_torque_values(q.tolist(), v.tolist(), np.asarray(tau_pid).tolist()))
+        net = self.net_torque(q, v, tau_pid)
         return (net, *self.seat_and_acceleration(q, v, net))
 
     def acceleration_partials(self, q, v, tau_pid):

@@ -96,7 +96,6 @@ def _ik_bounded(body: Body, target: np.ndarray, ankle: float, lower: np.ndarray,
         if r @ r < 1e-32:
             break
         knee_hip = J[:, 1:]
-        free = np.ones(2, dtype=bool)
         step = _least_norm_step(knee_hip, r)
         trial = q[1:] + step
         blocked = ((trial < lo) & (q[1:] <= lo + 1e-12)) | ((trial > hi) & (q[1:] >= hi - 1e-12))

@@ -207,13 +207,9 @@ class System:
         names = tuple(dict.fromkeys(names))
         vectorised = self._series_plan.get(names)
         if vectorised is None:
-            wanted, needed = set(names), []
-            for comp in reversed(self._producers):
-                if wanted & set(comp.outputs):
-                    needed.append(comp)
-                    wanted |= set(comp.inputs)
+            needed = [self._producers[k] for k in self._producers_for(names)]
             vectorised = self._series_plan[names] = (
-                [(c, self.layout.slices[c.name]) for c in reversed(needed)]
+                [(c, self.layout.slices[c.name]) for c in needed]
                 if all(hasattr(c, "output_series") for c in needed) else False)
         if np.size(t) <= _FEW_TIMES or vectorised is False:
             rows = [self.signals(float(tk), X[:, k], names) for k, tk in enumerate(np.asarray(t).tolist())]
@@ -229,13 +225,18 @@ class System:
         """The output functions (in order) that the signals ``names`` need, directly or not."""
         cached = self._needed.get(names)
         if cached is None:
-            wanted, keep = set(names), []
-            for comp, item in zip(reversed(self._producers), reversed(self._outputs)):
-                if wanted & set(comp.outputs):
-                    keep.append(item)
-                    wanted |= set(comp.inputs)
-            cached = self._needed[names] = keep[::-1]
+            cached = self._needed[names] = [self._outputs[k] for k in self._producers_for(names)]
         return cached
+
+    def _producers_for(self, names) -> list[int]:
+        """Indices in ``_producers`` (in evaluation order) of those the signals ``names`` need."""
+        wanted, keep = set(names), []
+        for k in range(len(self._producers) - 1, -1, -1):
+            comp = self._producers[k]
+            if wanted & set(comp.outputs):
+                keep.append(k)
+                wanted |= set(comp.inputs)
+        return keep[::-1]
 
     def jacobian(self, t: float, x: np.ndarray) -> np.ndarray:
         """∂(rhs)/∂x, chained from each component's own partials (by the fused rhs's written-out

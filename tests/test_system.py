@@ -159,7 +159,7 @@ def test_model_a_series_path_equals_observe():
     net = ma.net_torque_series(Q, V, tau)
     seated = loaded = 0
     for k in range(0, len(Q), 3):
-        # the rhs's own float path (ModelA._drive): net torque, seat force, acceleration
+        # the component rhs's path: net torque, seat force, acceleration
         want_net = ma.net_torque(Q[k], V[k], tau[k])
         want_force = ma.seat_force(Q[k], V[k])[0]
         want_acc = ma.acceleration(Q[k], V[k], tau[k])

@@ -7,7 +7,7 @@ order (so the same numbers to rounding; ``tests/test_fused.py`` holds them to th
 - :func:`model_v_torque` — :meth:`sts_pin.models.ModelV._torque_values`: the COM PD force
   shared by mass (eq 44-45), learned damping (eq 16), the cushions and the seat plan's hip force;
 - :func:`pid_torque` — :class:`sts_pin.control.pid.JointPID` (eq 32);
-- :func:`model_a_torque` — :meth:`sts_pin.models.ModelA._drive`: the drive torque minus
+- :func:`model_a_torque` — :meth:`sts_pin.models.ModelA.acceleration`'s torque: the drive minus
   physiological damping plus the cushions (eq 29-31) plus the seat's J_hip,yᵀ F;
 - :func:`pid_rate` — :class:`sts_pin.control.pid.JointPIDRate`;
 - :func:`pack` — the state derivative in the layout model-V, model-A, PID, muscles.
