@@ -178,3 +178,39 @@ def test_model_a_kernel_seat_at_hand_computed_points():
     lifted = np.empty(3)
     chain.model_a_torque(x, drive, damping, c, J, np.array([0.0, 0.49, 0.0]), seat, lifted)
     np.testing.assert_allclose(lifted, [1.0, 2.0, 3.0 - 6.0])
+
+
+def test_model_v_kernel_at_hand_computed_points():
+    """COM PD shared by mass (eq 44-45), learned damping, and the seat plan's hip force."""
+    c = _cushion_params()                                     # every joint inside its limits
+    x = np.zeros(15)
+    x[3] = 1.0                                                # ω_V = (1, 0, 0) rad/s
+    J = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.0]])
+    com = np.array([0.1, 0.8, 0.0])
+    # moving share 0.5, foot term (0.05, 0.4) m: COM (0.1, 0.8) m, its velocity (0.5, 0) m/s
+    p = np.array([0.5, 0.05, 0.4, 100.0, 10.0, 2.0, 0.0, 0.0])
+    comb = (0.2, 1.0, 0.5, 0.0)                               # F = (100·0.1 + 10·0, 100·0.2) N
+    tau = np.empty(3)
+    chain.model_v_torque(x, J, com, comb, np.zeros((3, 3)), np.zeros(3), (0.0,) * 5, p, c, tau)
+    np.testing.assert_allclose(tau, [0.5 * 10.0 - 2.0 * 1.0, 0.5 * 20.0, 0.0])
+    # the seat plan: gain 0.5 (k 1000 N/m, c 50 N s/m) towards y_p 0.6 m, ẏ_p 0.1 m/s, hip at
+    # 0.55 m and still: F = 0.5 (1000 · 0.05 + 50 · 0.1) = 27.5 N along J_hip,y = (0, 0.2, 0.4)
+    hip_J = np.array([[0.0, 0.0, 0.0], [0.0, 0.2, 0.4], [0.0, 0.0, 0.0]])
+    chain.model_v_torque(x, J, com, comb, hip_J, np.array([0.3, 0.55, 0.0]),
+                         (0.6, 0.1, 0.5, 1000.0, 50.0), p, c, tau)
+    np.testing.assert_allclose(tau, [3.0, 10.0 + 5.5, 11.0])
+
+
+def test_pid_kernels_and_pack_at_hand_computed_points():
+    g = np.array([100.0, 200.0, 300.0, 10.0, 20.0, 30.0, 1.0, 2.0, 3.0])   # K_P, K_D, K_I
+    x = np.zeros(15)
+    x[0:3], x[3:6] = [0.1, 0.2, 0.3], [1.0, 1.0, 1.0]                      # θ_V, ω_V
+    x[9:12], x[12:15] = [0.5, 0.0, 2.0], [1.0, 1.0, 1.0]                   # ω_A (θ_A = 0), z
+    tau = np.empty(3)
+    chain.pid_torque(x, g, tau)
+    np.testing.assert_allclose(tau, [10.0 + 5.0 + 1.0, 40.0 + 20.0 + 2.0, 90.0 - 30.0 + 3.0])
+    acc_v, acc_a = np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])
+    np.testing.assert_allclose(chain.pid_rate(x, acc_v, acc_a, g),
+                               [50.0 + 10.0 + 0.1, 200.0 - 20.0 + 0.4, -300.0 + 0.0 + 0.9])
+    dx = chain.pack(x, acc_v, acc_a, np.array([7.0, 8.0]))
+    np.testing.assert_array_equal(dx, np.r_[x[3:6], acc_v, x[9:12], acc_a, x[0:3] - x[6:9], 7.0, 8.0])
